@@ -1,0 +1,170 @@
+//! `landscaper build`: run the pipeline and write the outputs.
+
+use std::path::{Path, PathBuf};
+
+use landscaper_cache::Store;
+use landscaper_model::Config;
+
+use crate::dag::{RunError, StageRecord};
+use crate::pipeline::Pipeline;
+use crate::report::{write_atomic, Report};
+
+/// A failed command: `Input` is the user's to fix (exit 2), `Internal` is ours (exit 1).
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Bad config or input data.
+    #[error("{0}")]
+    Input(String),
+    /// Anything else.
+    #[error("{0}")]
+    Internal(String),
+}
+
+impl Error {
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Input(_) => 2,
+            Error::Internal(_) => 1,
+        }
+    }
+}
+
+impl From<RunError> for Error {
+    fn from(e: RunError) -> Error {
+        match e {
+            RunError::Input(m) => Error::Input(m),
+            RunError::Internal(m) => Error::Internal(m),
+        }
+    }
+}
+
+impl From<landscaper_model::ConfigError> for Error {
+    fn from(e: landscaper_model::ConfigError) -> Error {
+        Error::Input(e.to_string())
+    }
+}
+
+/// Options of one build.
+#[derive(Debug, Clone, Default)]
+pub struct BuildOptions {
+    /// Output directory (default: the config's `output.dir`, else `out/<name>`).
+    pub out: Option<PathBuf>,
+    /// Cache directory (default: [`default_cache_dir`]).
+    pub cache_dir: Option<PathBuf>,
+    /// Compute everything, read and write no cache.
+    pub no_cache: bool,
+    /// Write `OUT/debug/*.geojson`.
+    pub debug_geojson: bool,
+    /// No progress bars.
+    pub quiet: bool,
+}
+
+/// The cache directory: `$LANDSCAPER_CACHE_DIR`, else `$XDG_CACHE_HOME/landscaper`,
+/// else `~/.cache/landscaper`, else `.landscaper-cache`.
+pub fn default_cache_dir() -> PathBuf {
+    if let Some(d) = std::env::var_os("LANDSCAPER_CACHE_DIR") {
+        return d.into();
+    }
+    if let Some(d) = std::env::var_os("XDG_CACHE_HOME") {
+        return Path::new(&d).join("landscaper");
+    }
+    if let Some(h) = std::env::var_os("HOME") {
+        return Path::new(&h).join(".cache").join("landscaper");
+    }
+    PathBuf::from(".landscaper-cache")
+}
+
+/// Opens the cache store.
+pub fn open_store(dir: Option<&Path>) -> Result<Store, Error> {
+    let dir = dir.map(Path::to_path_buf).unwrap_or_else(default_cache_dir);
+    Store::open(&dir).map_err(|e| Error::Internal(e.to_string()))
+}
+
+/// The output directory of a build.
+pub fn out_dir(cfg: &Config, opts: &BuildOptions) -> PathBuf {
+    opts.out
+        .clone()
+        .or_else(|| cfg.output.dir.clone())
+        .unwrap_or_else(|| Path::new("out").join(cfg.name()))
+}
+
+/// Checks that every input file of a config exists and can be read.
+pub fn check_inputs(cfg: &Config) -> Result<(), Error> {
+    use std::io::Read;
+    let files = cfg
+        .inputs
+        .dem
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (p, "dem", i));
+    let files = files.chain(
+        cfg.inputs
+            .osm
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (p, "osm", i)),
+    );
+    for (path, what, i) in files {
+        let fail = |msg: String| {
+            Error::Input(format!(
+                "{}: inputs.{what}[{i}]: {}: {msg}; fix the path (relative paths resolve against the config's directory)",
+                cfg.path.display(),
+                path.display()
+            ))
+        };
+        let mut f = std::fs::File::open(path).map_err(|e| {
+            fail(format!(
+                "cannot open the {} input: {e}",
+                what.to_uppercase()
+            ))
+        })?;
+        let mut head = [0u8; 16];
+        match f.read(&mut head) {
+            Ok(0) => return Err(fail("the file is empty".into())),
+            Ok(_) => {}
+            Err(e) => return Err(fail(format!("cannot read: {e}"))),
+        }
+    }
+    Ok(())
+}
+
+/// Builds a model; returns the report that was written to `OUT/report.json`.
+pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Error> {
+    check_inputs(cfg)?;
+    let store = if opts.no_cache {
+        None
+    } else {
+        Some(open_store(opts.cache_dir.as_deref())?)
+    };
+    let mut p = Pipeline::new(cfg);
+    let want = if opts.debug_geojson {
+        vec![p.ingest]
+    } else {
+        vec![]
+    };
+    let run = p.dag.run(store.as_ref(), &want, opts.quiet)?;
+    let records: Vec<StageRecord> = run.records(&p.dag);
+    let out = out_dir(cfg, opts);
+    let write = |rel: &str, bytes: &[u8]| {
+        let path = out.join(rel);
+        write_atomic(&path, bytes)
+            .map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))
+    };
+    if opts.debug_geojson {
+        let ingested: &landscaper_ingest::Ingested =
+            run.output(p.ingest).expect("ingest output was asked for");
+        write(
+            "debug/ingest.geojson",
+            landscaper_ingest::geojson(&ingested.terrain).as_bytes(),
+        )?;
+    }
+    let report = Report {
+        model: cfg.name().to_string(),
+        landscaper_version: env!("CARGO_PKG_VERSION"),
+        stages: records,
+    };
+    let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Internal(e.to_string()))?;
+    write("report.json", json.as_bytes())?;
+    Ok((report, out))
+}

@@ -1,0 +1,15 @@
+//! Landscaper: turns a piece of the Earth into a 3D-printable scale model.
+//!
+//! The binary is a thin CLI over this library:
+//! * [`pipeline`] wires the stages (crates under `stages/`) into one DAG;
+//! * [`dag`] runs a DAG against the content-addressed cache (`cache/`);
+//! * [`build`] is what `landscaper build` does: run, then write the outputs;
+//! * [`report`] writes `report.json` and the terminal table;
+//! * [`progress`] draws progress bars.
+pub mod build;
+pub mod dag;
+pub mod pipeline;
+pub mod progress;
+pub mod report;
+
+pub use build::{build, BuildOptions, Error};

@@ -1,0 +1,236 @@
+//! The `landscaper` command line.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use landscaper::build::{open_store, BuildOptions, Error};
+use landscaper::pipeline::Pipeline;
+use landscaper_model::Config;
+
+#[derive(Parser)]
+#[command(
+    name = "landscaper",
+    version,
+    about = "Turns a piece of the Earth into a 3D-printable scale model"
+)]
+struct Cli {
+    /// More log output (-v: info, -vv: debug). RUST_LOG overrides.
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    verbose: u8,
+    /// Only errors; no progress bars, no table.
+    #[arg(short, long, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Build a model from a config.
+    Build {
+        /// The model config (JSON).
+        config: PathBuf,
+        /// Output directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Cache directory (default $LANDSCAPER_CACHE_DIR or ~/.cache/landscaper).
+        #[arg(long)]
+        cache_dir: Option<PathBuf>,
+        /// Recompute every stage; read and write no cache.
+        #[arg(long)]
+        no_cache: bool,
+        /// Also write OUT/debug/<stage>.geojson.
+        #[arg(long)]
+        debug_geojson: bool,
+    },
+    /// Validate a config and check that every input file is readable, without building.
+    Check {
+        /// The model config (JSON).
+        config: PathBuf,
+    },
+    /// Print the config's JSON Schema.
+    Schema,
+    /// Show the stage DAG with each stage's cache key and whether it is cached.
+    Stages {
+        /// The model config (JSON).
+        config: PathBuf,
+        /// Cache directory.
+        #[arg(long)]
+        cache_dir: Option<PathBuf>,
+    },
+    /// Inspect or clean the cache.
+    Cache {
+        #[command(subcommand)]
+        cmd: CacheCmd,
+        /// Cache directory.
+        #[arg(long, global = true)]
+        cache_dir: Option<PathBuf>,
+    },
+}
+
+#[derive(Subcommand)]
+enum CacheCmd {
+    /// Blobs and bytes per stage.
+    Stats,
+    /// Remove everything.
+    Clear,
+    /// Keep only what the given configs' current keys reach.
+    Gc {
+        /// Configs whose current outputs to keep.
+        configs: Vec<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    init_logging(cli.verbose, cli.quiet);
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+fn init_logging(verbose: u8, quiet: bool) {
+    let level = match (quiet, verbose) {
+        (true, _) => "error",
+        (_, 0) => "warn",
+        (_, 1) => "info",
+        _ => "debug",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_target(false)
+        .init();
+}
+
+fn run(cli: Cli) -> Result<(), Error> {
+    match cli.cmd {
+        Cmd::Build {
+            config,
+            out,
+            cache_dir,
+            no_cache,
+            debug_geojson,
+        } => {
+            let cfg = Config::load(&config)?;
+            let opts = BuildOptions {
+                out,
+                cache_dir,
+                no_cache,
+                debug_geojson,
+                quiet: cli.quiet,
+            };
+            let (report, out) = landscaper::build(&cfg, &opts)?;
+            if !cli.quiet {
+                print!("{}", report.table());
+                println!("wrote {}", out.join("report.json").display());
+            }
+            Ok(())
+        }
+        Cmd::Check { config } => {
+            let cfg = Config::load(&config)?;
+            landscaper::build::check_inputs(&cfg)?;
+            if !cli.quiet {
+                println!(
+                    "{}: ok ({} DEM file(s), {} OSM file(s), {} feature classes)",
+                    config.display(),
+                    cfg.inputs.dem.len(),
+                    cfg.inputs.osm.len(),
+                    cfg.features.len()
+                );
+            }
+            Ok(())
+        }
+        Cmd::Schema => {
+            let schema = schemars::schema_for!(Config);
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&schema)
+                    .map_err(|e| Error::Internal(e.to_string()))?
+            );
+            Ok(())
+        }
+        Cmd::Stages { config, cache_dir } => {
+            let cfg = Config::load(&config)?;
+            let store = open_store(cache_dir.as_deref())?;
+            let mut p = Pipeline::new(&cfg);
+            let keys = p.dag.resolve()?;
+            println!("{:<12} {:<64} {:<7} after", "stage", "key", "cached");
+            for (n, key) in keys {
+                let node = p.dag.node(n);
+                let deps: Vec<_> = p
+                    .dag
+                    .deps(n)
+                    .into_iter()
+                    .map(|d| p.dag.node(d).name)
+                    .collect();
+                let cached = if store.contains(node.name, &key) {
+                    "yes"
+                } else {
+                    "no"
+                };
+                println!(
+                    "{:<12} {:<64} {:<7} {}",
+                    node.name,
+                    key.hex(),
+                    cached,
+                    deps.join(", ")
+                );
+            }
+            Ok(())
+        }
+        Cmd::Cache { cmd, cache_dir } => {
+            let store = open_store(cache_dir.as_deref())?;
+            match cmd {
+                CacheCmd::Stats => {
+                    let stats = store.stats().map_err(|e| Error::Internal(e.to_string()))?;
+                    println!("cache {}", store.root().display());
+                    for (stage, n, bytes) in &stats.stages {
+                        println!("{stage:<12} {n:>6} blobs {:>12}", human(*bytes));
+                    }
+                    let (n, bytes) = stats.total();
+                    println!("{:<12} {n:>6} blobs {:>12}", "total", human(bytes));
+                }
+                CacheCmd::Clear => {
+                    let (n, bytes) = store.clear().map_err(|e| Error::Internal(e.to_string()))?;
+                    println!("removed {n} blobs ({})", human(bytes));
+                }
+                CacheCmd::Gc { configs } => {
+                    let mut live = std::collections::BTreeSet::new();
+                    for c in &configs {
+                        let cfg = Config::load(c)?;
+                        let mut p = Pipeline::new(&cfg);
+                        for (n, key) in p.dag.resolve()? {
+                            live.insert((p.dag.node(n).name.to_string(), key));
+                        }
+                    }
+                    let (n, bytes) = store
+                        .gc(&|stage, key| live.contains(&(stage.to_string(), *key)))
+                        .map_err(|e| Error::Internal(e.to_string()))?;
+                    println!(
+                        "removed {n} blobs ({}); kept what {} config(s) reach",
+                        human(bytes),
+                        configs.len()
+                    );
+                }
+            }
+            Ok(())
+        }
+    }
+}
+
+fn human(bytes: u64) -> String {
+    match bytes {
+        b if b >= 1 << 30 => format!("{:.1} GiB", b as f64 / (1u64 << 30) as f64),
+        b if b >= 1 << 20 => format!("{:.1} MiB", b as f64 / (1u64 << 20) as f64),
+        b if b >= 1 << 10 => format!("{:.1} KiB", b as f64 / 1024.0),
+        b => format!("{b} B"),
+    }
+}

@@ -1,0 +1,708 @@
+//! The ingest stage as a pure function: [`IngestParams`] → [`Ingested`].
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use geo::{Area, BooleanOps, BoundingRect, Buffer, Contains, Orient};
+use geo_types::{Coord, LineString, MultiPolygon, Point, Polygon};
+use landscaper_model::{
+    Config, Feature, FeatureKind, Frame, HeightGrid, ProgressSink, SourceRef, TagRule, Terrain,
+};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::dem::{self, Raster};
+use crate::osm::{self, ObjKind, OsmGeometry, OsmObject, ReadOptions};
+use crate::proj::Crs;
+
+/// Bumped when ingest's output changes for the same inputs and parameters.
+pub const VERSION: u32 = 1;
+
+/// Which objects a class takes and how paths are widened: the part of a
+/// feature class that ingest reads.
+#[derive(Debug, Clone, Serialize)]
+pub struct ClassSelect {
+    /// Class name.
+    pub name: String,
+    /// Tag rules selecting objects.
+    pub tags: Vec<String>,
+    /// Tag rules deselecting objects.
+    pub exclude: Vec<String>,
+    /// Area, path or building.
+    pub kind: FeatureKind,
+    /// Whether objects taken by an earlier class may also go here.
+    pub shared: bool,
+    /// Default path width (m).
+    pub width_m: f64,
+    /// Path width per tag value (m).
+    pub widths_m: BTreeMap<String, f64>,
+    /// Minimum printed path width (mm).
+    pub min_width_mm: f64,
+    /// Smallest kept area (mm²).
+    pub min_area_mm2: f64,
+}
+
+/// Everything ingest reads. File paths are not part of the cache key (their
+/// contents are), so they are skipped when serialized.
+#[derive(Debug, Clone, Serialize)]
+pub struct IngestParams {
+    /// The region as a lon/lat ring.
+    pub region: Vec<[f64; 2]>,
+    /// The local CRS named by the config, if any.
+    pub crs: Option<String>,
+    /// Scale denominator.
+    pub scale: f64,
+    /// Vertical exaggeration.
+    pub exaggeration: f64,
+    /// Base thickness (mm).
+    pub base_mm: f64,
+    /// DEM files, mosaicked in this order.
+    #[serde(skip)]
+    pub dem: Vec<PathBuf>,
+    /// OSM files.
+    #[serde(skip)]
+    pub osm: Vec<PathBuf>,
+    /// How many of the hashed files are DEMs (the rest are OSM).
+    pub dem_files: usize,
+    /// The feature classes.
+    pub classes: Vec<ClassSelect>,
+}
+
+impl IngestParams {
+    /// The parts of a config that ingest reads.
+    pub fn from_config(cfg: &Config) -> IngestParams {
+        let classes = cfg
+            .features
+            .iter()
+            .map(|c| ClassSelect {
+                name: c.name.clone(),
+                tags: c.tags.clone(),
+                exclude: c.exclude.clone(),
+                kind: c.kind,
+                shared: c.shared,
+                width_m: c.width_m,
+                widths_m: c.widths_m.clone(),
+                min_width_mm: c.min_width_mm,
+                min_area_mm2: c.min_area_mm2,
+            })
+            .collect();
+        IngestParams {
+            region: cfg.region.ring(),
+            crs: cfg.crs.clone(),
+            scale: cfg.scale,
+            exaggeration: cfg.vertical_exaggeration,
+            base_mm: cfg.base_thickness_mm,
+            dem: cfg.inputs.dem.clone(),
+            osm: cfg.inputs.osm.clone(),
+            dem_files: cfg.inputs.dem.len(),
+            classes,
+        }
+    }
+
+    /// The input files whose contents enter the cache key: DEMs, then OSM.
+    pub fn files(&self) -> Vec<PathBuf> {
+        self.dem.iter().chain(&self.osm).cloned().collect()
+    }
+}
+
+/// Why ingest failed. Every variant is about the user's input.
+#[derive(Debug, thiserror::Error)]
+pub enum IngestError {
+    /// A DEM could not be read.
+    #[error(transparent)]
+    Dem(#[from] dem::DemError),
+    /// An OSM file could not be read.
+    #[error(transparent)]
+    Osm(#[from] osm::OsmError),
+    /// The CRS in the config is not supported.
+    #[error("config `crs`: {0}")]
+    Crs(#[from] crate::proj::ProjError),
+    /// The region and the DEM do not fit together.
+    #[error("{0}")]
+    Region(String),
+}
+
+impl IngestError {
+    /// Whether the user can fix this (exit code 2); ingest only fails on input.
+    pub fn is_input_error(&self) -> bool {
+        true
+    }
+}
+
+/// Per-class figures of the summary.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ClassSummary {
+    /// Features (areas) of the class.
+    pub areas: u64,
+    /// OSM objects that went into them.
+    pub sources: u64,
+    /// Total area in model mm².
+    pub area_mm2: f64,
+    /// Objects dropped, by reason.
+    pub skipped: BTreeMap<String, u64>,
+}
+
+/// The ingest summary in `report.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IngestSummary {
+    /// DEM files read.
+    pub dem_files: usize,
+    /// Size of the (mosaicked) source DEM in pixels.
+    pub dem_size: [usize; 2],
+    /// CRS of the source DEM.
+    pub dem_crs: String,
+    /// Local metric CRS of the model.
+    pub crs: String,
+    /// Grid spacing in metres.
+    pub spacing_m: f64,
+    /// Size of the resampled height grid.
+    pub grid: [usize; 2],
+    /// Lowest and highest elevation inside the region (m).
+    pub elevation_m: [f64; 2],
+    /// Void pixels filled in the source DEM.
+    pub voids_filled: usize,
+    /// Model footprint in mm (the region's projected extent times the scale).
+    pub model_size_mm: [f64; 2],
+    /// Highest model z (mm).
+    pub max_z_mm: f64,
+    /// OSM objects read (nodes, ways, relations) and kept by the tag rules.
+    pub osm: BTreeMap<String, u64>,
+    /// OSM objects skipped or repaired while assembling, by reason.
+    pub osm_issues: BTreeMap<String, u64>,
+    /// Per class.
+    pub classes: BTreeMap<String, ClassSummary>,
+}
+
+/// The output of ingest: the terrain and the figures about it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Ingested {
+    /// What later stages use.
+    pub terrain: Terrain,
+    /// What the report shows.
+    pub summary: IngestSummary,
+}
+
+/// The summary as JSON for the report.
+pub fn summary(i: &Ingested) -> serde_json::Value {
+    serde_json::to_value(&i.summary).unwrap_or_default()
+}
+
+/// Runs ingest.
+pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, IngestError> {
+    progress.phase("reading DEM", p.dem.len() as u64);
+    let rasters: Vec<Raster> = p
+        .dem
+        .par_iter()
+        .map(|f| {
+            let r = dem::read_dem(f);
+            progress.inc(1);
+            r
+        })
+        .collect::<Result<_, _>>()?;
+    let mut raster = if rasters.len() == 1 {
+        rasters.into_iter().next().unwrap()
+    } else {
+        dem::mosaic(rasters)?
+    };
+    let dem_size = [raster.width, raster.height];
+    let names = p
+        .dem
+        .iter()
+        .map(|f| f.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    if raster.nodata_count() == raster.data.len() {
+        return Err(IngestError::Region(format!(
+            "{names}: the DEM holds no valid elevation (every sample is nodata)"
+        )));
+    }
+    progress.phase("filling voids", 1);
+    let voids_filled = dem::fill_voids(&mut raster);
+
+    let center = ring_center(&p.region);
+    let crs = match &p.crs {
+        Some(s) => Crs::parse(s)?,
+        None => Crs::utm_for(center[0], center[1]),
+    };
+    if crs.is_geographic() {
+        return Err(IngestError::Region(
+            "config `crs`: the model CRS must be metric (a UTM zone such as EPSG:32631), not geographic".into(),
+        ));
+    }
+    let region_map = project_ring(&p.region, crs);
+    let rb = region_map.bounding_rect().expect("the region has points");
+    let spacing = dem::native_spacing_m(&raster);
+    let margin = 2.0 * spacing;
+    let x0 = ((rb.min().x - margin) / spacing).floor() * spacing;
+    let y1 = ((rb.max().y + margin) / spacing).ceil() * spacing;
+    let nx = ((rb.max().x + margin - x0) / spacing).ceil() as usize + 1;
+    let ny = ((y1 - (rb.min().y - margin)) / spacing).ceil() as usize + 1;
+    progress.phase("resampling DEM", 1);
+    let grid = dem::resample(&raster, crs, x0, y1, spacing, nx, ny);
+
+    // Coverage of the region by valid DEM samples.
+    let (mut inside, mut missing) = (0usize, 0usize);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for j in 0..ny {
+        for i in 0..nx {
+            let pt = Point::new(x0 + i as f64 * spacing, y1 - j as f64 * spacing);
+            if region_map.contains(&pt) {
+                inside += 1;
+                let v = grid.data[j * nx + i];
+                if v.is_nan() {
+                    missing += 1;
+                } else {
+                    lo = lo.min(v as f64);
+                    hi = hi.max(v as f64);
+                }
+            }
+        }
+    }
+    if inside == 0 || missing == inside {
+        let b = raster.bounds();
+        return Err(IngestError::Region(format!(
+            "the region lies outside the DEM {names} (DEM bounds {:.4} {:.4} {:.4} {:.4} in {}); choose a region inside it or give a DEM that covers it",
+            b[0], b[1], b[2], b[3], raster.crs
+        )));
+    }
+    if missing > 0 {
+        return Err(IngestError::Region(format!(
+            "only {:.1} % of the region is covered by valid elevations of {names} ({missing} of {inside} samples are outside the DEM or in voids that touch its edge); shrink the region or add DEM tiles",
+            100.0 * (inside - missing) as f64 / inside as f64
+        )));
+    }
+
+    // The datum is the lowest sample of the whole grid (margin included), so
+    // that no interpolated height inside the region drops below the base.
+    let datum = grid
+        .data
+        .iter()
+        .filter(|v| !v.is_nan())
+        .fold(f64::INFINITY, |m, v| m.min(*v as f64));
+    let frame = Frame {
+        epsg: crs.epsg(),
+        origin: [rb.min().x, rb.min().y],
+        scale: p.scale,
+        exaggeration: p.exaggeration,
+        datum_m: datum,
+        base_mm: p.base_mm,
+    };
+    let heights = height_grid(&grid, &frame, x0, y1, spacing);
+    let region = to_model_polygon(&region_map, &frame);
+
+    let (objects, osm_counts, osm_issues) = read_osm(p, progress)?;
+    progress.phase("classifying", objects.len() as u64);
+    let (features, classes) = classify(p, &objects, crs, &frame, &region, progress);
+    let model_size_mm = [
+        frame.mm(rb.max().x - rb.min().x),
+        frame.mm(rb.max().y - rb.min().y),
+    ];
+    let max_z_mm = heights
+        .z
+        .iter()
+        .fold(f64::NEG_INFINITY, |m, z| m.max(*z as f64));
+    let summary = IngestSummary {
+        dem_files: p.dem.len(),
+        dem_size,
+        dem_crs: raster.crs.to_string(),
+        crs: crs.to_string(),
+        spacing_m: spacing,
+        grid: [nx, ny],
+        elevation_m: [lo, hi],
+        voids_filled,
+        model_size_mm,
+        max_z_mm,
+        osm: osm_counts,
+        osm_issues,
+        classes,
+    };
+    let terrain = Terrain {
+        frame,
+        region,
+        heights,
+        classes: p.classes.iter().map(|c| c.name.clone()).collect(),
+        features,
+    };
+    Ok(Ingested { terrain, summary })
+}
+
+fn ring_center(ring: &[[f64; 2]]) -> [f64; 2] {
+    let n = ring.len() as f64;
+    let (x, y) = ring
+        .iter()
+        .fold((0.0, 0.0), |(x, y), p| (x + p[0], y + p[1]));
+    [x / n, y / n]
+}
+
+/// Projects a lon/lat ring to map coordinates, densified so that curved
+/// edges (a parallel is curved in UTM) stay within centimetres.
+fn project_ring(ring: &[[f64; 2]], crs: Crs) -> Polygon<f64> {
+    let mut pts = Vec::new();
+    for (k, a) in ring.iter().enumerate() {
+        let b = ring[(k + 1) % ring.len()];
+        let steps = (((b[0] - a[0]).abs().max((b[1] - a[1]).abs())) / 0.001)
+            .ceil()
+            .max(1.0) as usize;
+        for s in 0..steps {
+            let t = s as f64 / steps as f64;
+            let (x, y) = crs.from_lonlat(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+            pts.push(Coord { x, y });
+        }
+    }
+    let mut poly = Polygon::new(LineString::new(pts), vec![]);
+    poly.exterior_mut(|r| r.close());
+    poly.orient(geo::orient::Direction::Default)
+}
+
+fn to_model_polygon(p: &Polygon<f64>, frame: &Frame) -> Polygon<f64> {
+    let map = |ls: &LineString<f64>| {
+        LineString::new(
+            ls.coords()
+                .map(|c| {
+                    let [x, y] = frame.to_model(c.x, c.y);
+                    Coord { x, y }
+                })
+                .collect(),
+        )
+    };
+    Polygon::new(map(p.exterior()), p.interiors().iter().map(map).collect())
+}
+
+/// The resampled raster (row 0 north, metres) as a height grid in model mm
+/// (row 0 south). Samples outside valid data (only in the margin) take the
+/// nearest valid value along their row or column.
+fn height_grid(r: &Raster, frame: &Frame, x0: f64, y1: f64, spacing: f64) -> HeightGrid {
+    let (nx, ny) = (r.width, r.height);
+    let mut z: Vec<f32> = Vec::with_capacity(nx * ny);
+    for j in (0..ny).rev() {
+        for i in 0..nx {
+            let v = r.data[j * nx + i];
+            z.push(if v.is_nan() {
+                f32::NAN
+            } else {
+                frame.z_mm(v as f64) as f32
+            });
+        }
+    }
+    fill_margin(&mut z, nx, ny);
+    let [ox, oy] = frame.to_model(x0, y1 - (ny - 1) as f64 * spacing);
+    HeightGrid {
+        origin: [ox, oy],
+        spacing: frame.mm(spacing),
+        nx,
+        ny,
+        z,
+    }
+}
+
+/// Fills NaN samples by repeatedly copying from valid 4-neighbours (in a
+/// fixed order, so the result is deterministic).
+fn fill_margin(z: &mut [f32], nx: usize, ny: usize) {
+    loop {
+        let mut changed = false;
+        let snapshot = z.to_vec();
+        for j in 0..ny {
+            for i in 0..nx {
+                if !snapshot[j * nx + i].is_nan() {
+                    continue;
+                }
+                let mut n = [
+                    (i.wrapping_sub(1), j),
+                    (i + 1, j),
+                    (i, j.wrapping_sub(1)),
+                    (i, j + 1),
+                ]
+                .into_iter()
+                .filter(|&(a, b)| a < nx && b < ny)
+                .map(|(a, b)| snapshot[b * nx + a])
+                .filter(|v| !v.is_nan());
+                if let Some(v) = n.next() {
+                    z[j * nx + i] = v;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+}
+
+type OsmRead = (Vec<OsmObject>, BTreeMap<String, u64>, BTreeMap<String, u64>);
+
+fn read_osm(p: &IngestParams, progress: &dyn ProgressSink) -> Result<OsmRead, IngestError> {
+    let rules: Vec<(Vec<TagRule>, Vec<TagRule>)> = p
+        .classes
+        .iter()
+        .map(|c| (parse_rules(&c.tags), parse_rules(&c.exclude)))
+        .collect();
+    let wanted = |tags: &[(&str, &str)]| rules.iter().any(|(inc, exc)| selects(inc, exc, tags));
+    let b = ring_bbox(&p.region);
+    let opts = ReadOptions {
+        bbox: b,
+        wanted: &wanted,
+        points: false,
+    };
+    progress.phase("reading OSM", p.osm.len() as u64);
+    let mut objects: BTreeMap<osm::OsmId, OsmObject> = BTreeMap::new();
+    let mut counts = BTreeMap::new();
+    let mut issues = BTreeMap::new();
+    for f in &p.osm {
+        let (objs, stats) = osm::read_osm(f, &opts)?;
+        for (k, v) in [
+            ("nodes", stats.nodes),
+            ("ways", stats.ways),
+            ("relations", stats.relations),
+            ("kept", stats.kept),
+        ] {
+            *counts.entry(k.to_string()).or_insert(0) += v;
+        }
+        for (k, v) in stats.skipped.iter() {
+            *issues.entry(format!("skipped: {k}")).or_insert(0) += v;
+        }
+        for (k, v) in stats.repaired.iter() {
+            *issues.entry(format!("repaired: {k}")).or_insert(0) += v;
+        }
+        for o in objs {
+            objects.entry(o.id).or_insert(o);
+        }
+        progress.inc(1);
+    }
+    Ok((objects.into_values().collect(), counts, issues))
+}
+
+fn parse_rules(rules: &[String]) -> Vec<TagRule> {
+    rules
+        .iter()
+        .filter_map(|r| TagRule::parse(r).ok())
+        .collect()
+}
+
+fn selects(inc: &[TagRule], exc: &[TagRule], tags: &[(&str, &str)]) -> bool {
+    inc.iter().any(|r| r.matches(tags.iter().copied()))
+        && !exc.iter().any(|r| r.matches(tags.iter().copied()))
+}
+
+fn ring_bbox(ring: &[[f64; 2]]) -> [f64; 4] {
+    ring.iter().fold(
+        [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, p| {
+            [
+                b[0].min(p[0]),
+                b[1].min(p[1]),
+                b[2].max(p[0]),
+                b[3].max(p[1]),
+            ]
+        },
+    )
+}
+
+fn source(o: &OsmObject) -> SourceRef {
+    let kind = match o.id.kind {
+        ObjKind::Node => "node",
+        ObjKind::Way => "way",
+        ObjKind::Relation => "relation",
+    };
+    SourceRef {
+        kind: kind.into(),
+        id: o.id.id,
+    }
+}
+
+const KEPT_ATTRS: [&str; 6] = [
+    "building",
+    "height",
+    "building:levels",
+    "roof:shape",
+    "min_height",
+    "name",
+];
+
+fn classify(
+    p: &IngestParams,
+    objects: &[OsmObject],
+    crs: Crs,
+    frame: &Frame,
+    region: &Polygon<f64>,
+    progress: &dyn ProgressSink,
+) -> (Vec<Feature>, BTreeMap<String, ClassSummary>) {
+    let rules: Vec<_> = p
+        .classes
+        .iter()
+        .map(|c| (parse_rules(&c.tags), parse_rules(&c.exclude)))
+        .collect();
+    let region_mp = MultiPolygon(vec![region.clone()]);
+    let mut summaries: BTreeMap<String, ClassSummary> = p
+        .classes
+        .iter()
+        .map(|c| (c.name.clone(), ClassSummary::default()))
+        .collect();
+    // Objects per class, in OSM id order.
+    let mut members: Vec<Vec<&OsmObject>> = vec![Vec::new(); p.classes.len()];
+    for o in objects {
+        let tags: Vec<(&str, &str)> = o
+            .tags
+            .iter()
+            .map(|(k, v)| (k.as_str(), v.as_str()))
+            .collect();
+        let mut taken = false;
+        for (ci, c) in p.classes.iter().enumerate() {
+            if (taken && !c.shared) || !selects(&rules[ci].0, &rules[ci].1, &tags) {
+                continue;
+            }
+            let fits = matches!(
+                (&o.geometry, c.kind),
+                (
+                    OsmGeometry::Area(_),
+                    FeatureKind::Area | FeatureKind::Building
+                ) | (OsmGeometry::Line(_), FeatureKind::Path)
+            );
+            if fits {
+                members[ci].push(o);
+                taken = true;
+            } else {
+                let why = match c.kind {
+                    FeatureKind::Path => "not a line",
+                    _ => "not an area",
+                };
+                *summaries
+                    .get_mut(&c.name)
+                    .unwrap()
+                    .skipped
+                    .entry(why.into())
+                    .or_insert(0) += 1;
+            }
+        }
+        progress.inc(1);
+    }
+    let to_model = |c: Coord<f64>| {
+        let (x, y) = crs.from_lonlat(c.x, c.y);
+        let [x, y] = frame.to_model(x, y);
+        Coord { x, y }
+    };
+    let results: Vec<(Vec<Feature>, ClassSummary)> = p
+        .classes
+        .par_iter()
+        .zip(members.par_iter())
+        .enumerate()
+        .map(|(ci, (c, objs))| {
+            let mut s = ClassSummary::default();
+            let mut out = Vec::new();
+            match c.kind {
+                FeatureKind::Area | FeatureKind::Building => {
+                    for o in objs {
+                        let OsmGeometry::Area(mp) = &o.geometry else {
+                            continue;
+                        };
+                        let mp = map_mp(mp, &to_model);
+                        let clipped = mp
+                            .intersection(&region_mp)
+                            .orient(geo::orient::Direction::Default);
+                        let a = clipped.unsigned_area();
+                        if clipped.0.is_empty() {
+                            *s.skipped.entry("outside the region".into()).or_insert(0) += 1;
+                            continue;
+                        }
+                        if a < c.min_area_mm2 {
+                            *s.skipped
+                                .entry("smaller than min_area_mm2".into())
+                                .or_insert(0) += 1;
+                            continue;
+                        }
+                        let attrs = KEPT_ATTRS
+                            .iter()
+                            .filter(|_| c.kind == FeatureKind::Building)
+                            .filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string())))
+                            .collect();
+                        s.areas += 1;
+                        s.sources += 1;
+                        s.area_mm2 += a;
+                        out.push(Feature {
+                            class: ci as u16,
+                            area: clipped,
+                            sources: vec![source(o)],
+                            attrs,
+                        });
+                    }
+                }
+                FeatureKind::Path => {
+                    let key = rules[ci]
+                        .0
+                        .first()
+                        .map(|r| r.key.clone())
+                        .unwrap_or_default();
+                    let mut pieces = Vec::new();
+                    let mut sources = Vec::new();
+                    for o in objs {
+                        let OsmGeometry::Line(ls) = &o.geometry else {
+                            continue;
+                        };
+                        let ls = LineString::new(ls.coords().map(|c| to_model(*c)).collect());
+                        let width_m = o
+                            .tag(&key)
+                            .and_then(|v| c.widths_m.get(v))
+                            .copied()
+                            .unwrap_or(c.width_m);
+                        let w = frame.mm(width_m).max(c.min_width_mm);
+                        let style = geo::algorithm::buffer::BufferStyle::new(w / 2.0)
+                            .line_join(geo::algorithm::buffer::LineJoin::Round(w / 8.0))
+                            .line_cap(geo::algorithm::buffer::LineCap::Round(w / 8.0));
+                        let b = ls.buffer_with_style(style);
+                        if b.0.is_empty() {
+                            *s.skipped.entry("degenerate line".into()).or_insert(0) += 1;
+                            continue;
+                        }
+                        pieces.extend(b.0);
+                        sources.push(source(o));
+                    }
+                    if !pieces.is_empty() {
+                        let union = geo::unary_union(pieces.iter());
+                        let clipped = union
+                            .intersection(&region_mp)
+                            .orient(geo::orient::Direction::Default);
+                        let a = clipped.unsigned_area();
+                        if !clipped.0.is_empty() && a > 0.0 {
+                            s.areas = clipped.0.len() as u64;
+                            s.sources = sources.len() as u64;
+                            s.area_mm2 = a;
+                            out.push(Feature {
+                                class: ci as u16,
+                                area: clipped,
+                                sources,
+                                attrs: BTreeMap::new(),
+                            });
+                        } else {
+                            *s.skipped.entry("outside the region".into()).or_insert(0) +=
+                                sources.len() as u64;
+                        }
+                    }
+                }
+            }
+            (out, s)
+        })
+        .collect();
+    let mut features = Vec::new();
+    for ((out, mut s), c) in results.into_iter().zip(&p.classes) {
+        features.extend(out);
+        let pre = summaries.remove(&c.name).unwrap_or_default();
+        for (k, v) in pre.skipped {
+            *s.skipped.entry(k).or_insert(0) += v;
+        }
+        summaries.insert(c.name.clone(), s);
+    }
+    (features, summaries)
+}
+
+fn map_mp(mp: &MultiPolygon<f64>, f: &impl Fn(Coord<f64>) -> Coord<f64>) -> MultiPolygon<f64> {
+    let ring = |ls: &LineString<f64>| LineString::new(ls.coords().map(|c| f(*c)).collect());
+    MultiPolygon(
+        mp.0.iter()
+            .map(|p| Polygon::new(ring(p.exterior()), p.interiors().iter().map(ring).collect()))
+            .collect(),
+    )
+}

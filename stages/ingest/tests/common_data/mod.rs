@@ -1,0 +1,35 @@
+//! Locating the shared real test data (`/work/shared/data` in the
+//! development layout, `../shared/data` from the workspace root).
+
+use std::path::{Path, PathBuf};
+
+/// Root of the shared data directory.
+pub fn data_root() -> PathBuf {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data")).to_path_buf()
+}
+
+/// `true` when running under CI (env var `CI` set to anything but "" / "0" / "false").
+#[allow(dead_code)]
+pub fn on_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && !v.eq_ignore_ascii_case("false"))
+}
+
+/// The path of a data file relative to the data root, or `None` (after
+/// printing "skipped: missing <path>") when it is missing. Under CI a
+/// missing file is a test failure.
+#[allow(dead_code)]
+pub fn data_file(rel: &str) -> Option<PathBuf> {
+    let p = data_root().join(rel);
+    if p.is_file() {
+        return Some(p);
+    }
+    if on_ci() {
+        panic!(
+            "missing test data file {} (CI is set, so the shared data must be present; \
+             see /work/shared/data/README.md)",
+            p.display()
+        );
+    }
+    eprintln!("skipped: missing {}", p.display());
+    None
+}

@@ -1,0 +1,500 @@
+//! The model config: one JSON file per model.
+//!
+//! Every field has a default, so a config can be as short as
+//!
+//! ```json
+//! { "region": { "bbox": [1.56, 42.50, 1.62, 42.55] },
+//!   "inputs": { "dem": ["andorra.tif"], "osm": ["andorra.osm.pbf"] } }
+//! ```
+//!
+//! Unknown fields are rejected. [`Config::load`] resolves relative input paths
+//! against the config file's directory and reports errors with file, line,
+//! column and the path of the offending field.
+
+use std::path::{Path, PathBuf};
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use crate::classes::{default_feature_classes, FeatureClass};
+
+/// A whole model description.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// The file this config was read from (empty if parsed from text).
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub path: PathBuf,
+    /// A name for the model, used in output file names. Defaults to the config file's stem.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The piece of the Earth to model.
+    pub region: Region,
+    /// The map CRS the model is built in, e.g. `"EPSG:32631"`. Default: the UTM
+    /// zone of the region's centre.
+    #[serde(default)]
+    pub crs: Option<String>,
+    /// The scale denominator N of 1:N (10000 means 1 mm on the model is 10 m).
+    #[serde(default = "d_scale")]
+    pub scale: f64,
+    /// Vertical exaggeration: heights are multiplied by this on top of the scale.
+    #[serde(default = "d_one")]
+    pub vertical_exaggeration: f64,
+    /// Thickness of the base below the lowest point of the terrain, in mm.
+    #[serde(default = "d_base")]
+    pub base_thickness_mm: f64,
+    /// The printer the pieces must fit.
+    #[serde(default)]
+    pub printer: Printer,
+    /// The input files.
+    pub inputs: Inputs,
+    /// The feature classes; omitted means the default set (water, forest,
+    /// grass, residential, buildings, roads, paths, waterways, railways).
+    #[serde(default = "default_feature_classes")]
+    pub features: Vec<FeatureClass>,
+    /// Class names in order of precedence where features of different classes
+    /// overlap (first wins). Empty: the class with the longest boundary along
+    /// the overlap wins.
+    #[serde(default)]
+    pub priorities: Vec<String>,
+    /// Total clearance between parts that fit together, in mm (paper section 7).
+    #[serde(default = "d_offset")]
+    pub fit_offset_mm: f64,
+    /// Triangulation parameters.
+    #[serde(default)]
+    pub triangulation: Triangulation,
+    /// Segmentation search parameters (paper section 5).
+    #[serde(default)]
+    pub segmentation: Segmentation,
+    /// Where and what to write.
+    #[serde(default)]
+    pub output: Output,
+}
+
+/// The region: a lon/lat bounding box or a polygon.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum Region {
+    /// `[lon_min, lat_min, lon_max, lat_max]` in degrees (WGS84).
+    Bbox([f64; 4]),
+    /// A closed ring of `[lon, lat]` points (WGS84); the last point may repeat the first.
+    Polygon(Vec<[f64; 2]>),
+}
+
+impl Region {
+    /// The region's outline as a ring of lon/lat points (not repeated at the end).
+    pub fn ring(&self) -> Vec<[f64; 2]> {
+        match self {
+            Region::Bbox([x0, y0, x1, y1]) => {
+                vec![[*x0, *y0], [*x1, *y0], [*x1, *y1], [*x0, *y1]]
+            }
+            Region::Polygon(p) => {
+                let mut p = p.clone();
+                if p.len() > 1 && p.first() == p.last() {
+                    p.pop();
+                }
+                p
+            }
+        }
+    }
+
+    /// `[lon_min, lat_min, lon_max, lat_max]` of the region.
+    pub fn bbox(&self) -> [f64; 4] {
+        let r = self.ring();
+        let mut b = [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for [x, y] in r {
+            b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
+        }
+        b
+    }
+}
+
+/// The printer: bed shape, height and nozzle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Printer {
+    /// The printable bed.
+    #[serde(default)]
+    pub bed: Bed,
+    /// Maximum printable height in mm.
+    #[serde(default = "d_height")]
+    pub max_height_mm: f64,
+    /// Nozzle diameter in mm.
+    #[serde(default = "d_nozzle")]
+    pub nozzle_mm: f64,
+    /// Margin kept free along the bed's edge, in mm.
+    #[serde(default = "d_margin")]
+    pub margin_mm: f64,
+}
+
+impl Default for Printer {
+    /// The paper's MakerGear M2: 200 × 250 mm bed, 200 mm high, 0.4 mm nozzle.
+    fn default() -> Self {
+        Printer {
+            bed: Bed::default(),
+            max_height_mm: d_height(),
+            nozzle_mm: d_nozzle(),
+            margin_mm: d_margin(),
+        }
+    }
+}
+
+/// The bed's printable shape.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum Bed {
+    /// `[width, depth]` in mm.
+    Rectangle([f64; 2]),
+    /// Diameter in mm.
+    Circle(f64),
+}
+
+impl Default for Bed {
+    fn default() -> Self {
+        Bed::Rectangle([200.0, 250.0])
+    }
+}
+
+/// Input files. Relative paths resolve against the config file's directory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Inputs {
+    /// One or several DEM files (GeoTIFF; more formats with the `gdal` feature); several are mosaicked.
+    pub dem: Vec<PathBuf>,
+    /// OpenStreetMap files (`.osm.pbf` or `.osm` XML).
+    #[serde(default)]
+    pub osm: Vec<PathBuf>,
+}
+
+/// Triangulation parameters (paper section 4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Triangulation {
+    /// Largest allowed vertical distance between the surface and the DEM, in model mm.
+    #[serde(default = "d_max_error")]
+    pub max_error_mm: f64,
+    /// Longest allowed triangle edge, in model mm. Default: 4 DEM cells.
+    #[serde(default)]
+    pub max_edge_mm: Option<f64>,
+}
+
+impl Default for Triangulation {
+    fn default() -> Self {
+        Triangulation {
+            max_error_mm: d_max_error(),
+            max_edge_mm: None,
+        }
+    }
+}
+
+/// Segmentation search parameters (paper section 5.1.2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Segmentation {
+    /// Number of rotations searched in [0, π/4].
+    #[serde(default = "d_ten")]
+    pub rotations: u32,
+    /// Number of translations searched along each grid axis in [0, 1).
+    #[serde(default = "d_ten")]
+    pub translations: u32,
+    /// Smallest piece area in mm² (unless the feature itself is smaller).
+    #[serde(default = "d_min_piece")]
+    pub min_piece_area_mm2: f64,
+}
+
+impl Default for Segmentation {
+    fn default() -> Self {
+        Segmentation {
+            rotations: 10,
+            translations: 10,
+            min_piece_area_mm2: d_min_piece(),
+        }
+    }
+}
+
+/// Output location and formats.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Output directory; relative to the config file. Default `out/<name>`.
+    #[serde(default)]
+    pub dir: Option<PathBuf>,
+    /// File formats for pieces.
+    #[serde(default = "d_formats")]
+    pub formats: Vec<Format>,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            dir: None,
+            formats: d_formats(),
+        }
+    }
+}
+
+/// A mesh file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Format {
+    /// Binary STL, one file per piece.
+    Stl,
+    /// One 3MF with every piece as a named object.
+    #[serde(rename = "3mf")]
+    ThreeMf,
+}
+
+fn d_scale() -> f64 {
+    10000.0
+}
+fn d_one() -> f64 {
+    1.0
+}
+fn d_base() -> f64 {
+    3.0
+}
+fn d_height() -> f64 {
+    200.0
+}
+fn d_nozzle() -> f64 {
+    0.4
+}
+fn d_margin() -> f64 {
+    5.0
+}
+fn d_offset() -> f64 {
+    0.4
+}
+fn d_max_error() -> f64 {
+    0.05
+}
+fn d_ten() -> u32 {
+    10
+}
+fn d_min_piece() -> f64 {
+    25.0
+}
+fn d_formats() -> Vec<Format> {
+    vec![Format::Stl, Format::ThreeMf]
+}
+
+/// A config that could not be read or is not valid.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("{file}: cannot read the config: {source}")]
+    Io {
+        /// The config file.
+        file: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// JSON syntax or a field with a wrong type, value or name.
+    #[error("{file}:{line}:{column}: {field}: {message}")]
+    Parse {
+        /// The config file.
+        file: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// The JSON path of the field (`.` for the document).
+        field: String,
+        /// What is wrong and what would be valid.
+        message: String,
+    },
+    /// The JSON is well-formed but a value is out of range or inconsistent.
+    #[error("{file}: {field}: {message}")]
+    Invalid {
+        /// The config file.
+        file: PathBuf,
+        /// The JSON path of the field.
+        field: String,
+        /// What is wrong and what would be valid.
+        message: String,
+    },
+}
+
+impl Config {
+    /// Reads, parses, validates a config file and resolves its relative paths.
+    pub fn load(path: &Path) -> Result<Config, ConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        let mut cfg = Config::parse(&text, path)?;
+        cfg.path = path.to_path_buf();
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let resolve = |p: &mut PathBuf| {
+            if p.is_relative() {
+                *p = dir.join(&*p);
+            }
+        };
+        cfg.inputs.dem.iter_mut().for_each(resolve);
+        cfg.inputs.osm.iter_mut().for_each(resolve);
+        if let Some(d) = cfg.output.dir.as_mut() {
+            resolve(d);
+        }
+        if cfg.name.is_none() {
+            let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("model");
+            cfg.name = Some(stem.to_string());
+        }
+        Ok(cfg)
+    }
+
+    /// Parses and validates config text; `path` is only used in messages.
+    pub fn parse(text: &str, path: &Path) -> Result<Config, ConfigError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let cfg: Config = serde_path_to_error::deserialize(de).map_err(|e| {
+            let field = match e.path().to_string() {
+                p if p == "." => "(document)".to_string(),
+                p => p,
+            };
+            let inner = e.into_inner();
+            let message = inner.to_string();
+            // serde_json appends " at line L column C"; keep the message short.
+            let message = match message.rfind(" at line ") {
+                Some(i) => message[..i].to_string(),
+                None => message,
+            };
+            ConfigError::Parse {
+                file: path.to_path_buf(),
+                line: inner.line(),
+                column: inner.column(),
+                field,
+                message,
+            }
+        })?;
+        cfg.validate(path)?;
+        Ok(cfg)
+    }
+
+    /// The model's name (the config file's stem unless set).
+    pub fn name(&self) -> &str {
+        self.name.as_deref().unwrap_or("model")
+    }
+
+    fn validate(&self, path: &Path) -> Result<(), ConfigError> {
+        let bad = |field: &str, message: String| ConfigError::Invalid {
+            file: path.to_path_buf(),
+            field: field.to_string(),
+            message,
+        };
+        let ring = self.region.ring();
+        if ring.len() < 3 {
+            return Err(bad(
+                "region.polygon",
+                "needs at least 3 distinct points".into(),
+            ));
+        }
+        for [lon, lat] in &ring {
+            if !(-180.0..=180.0).contains(lon) || !(-84.0..=84.0).contains(lat) {
+                return Err(bad(
+                    "region",
+                    format!(
+                        "point ({lon}, {lat}) is outside lon -180..180, lat -84..84 (UTM range)"
+                    ),
+                ));
+            }
+        }
+        if let Region::Bbox([x0, y0, x1, y1]) = self.region {
+            if x0 >= x1 || y0 >= y1 {
+                return Err(bad(
+                    "region.bbox",
+                    "must be [lon_min, lat_min, lon_max, lat_max] with min < max".into(),
+                ));
+            }
+        }
+        let positive = [
+            ("scale", self.scale),
+            ("vertical_exaggeration", self.vertical_exaggeration),
+            ("printer.max_height_mm", self.printer.max_height_mm),
+            ("printer.nozzle_mm", self.printer.nozzle_mm),
+            (
+                "triangulation.max_error_mm",
+                self.triangulation.max_error_mm,
+            ),
+        ];
+        for (field, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(field, format!("must be a positive number, got {v}")));
+            }
+        }
+        let non_negative = [
+            ("base_thickness_mm", self.base_thickness_mm),
+            ("fit_offset_mm", self.fit_offset_mm),
+            ("printer.margin_mm", self.printer.margin_mm),
+            (
+                "segmentation.min_piece_area_mm2",
+                self.segmentation.min_piece_area_mm2,
+            ),
+        ];
+        for (field, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(field, format!("must be zero or positive, got {v}")));
+            }
+        }
+        match self.printer.bed {
+            Bed::Rectangle([w, d])
+                if !(w > 2.0 * self.printer.margin_mm && d > 2.0 * self.printer.margin_mm) =>
+            {
+                return Err(bad(
+                    "printer.bed.rectangle",
+                    format!(
+                        "[{w}, {d}] mm leaves no room inside a {} mm margin",
+                        self.printer.margin_mm
+                    ),
+                ));
+            }
+            Bed::Circle(dia) if dia <= 2.0 * self.printer.margin_mm => {
+                return Err(bad(
+                    "printer.bed.circle",
+                    format!(
+                        "{dia} mm leaves no room inside a {} mm margin",
+                        self.printer.margin_mm
+                    ),
+                ));
+            }
+            _ => {}
+        }
+        if self.segmentation.rotations == 0 || self.segmentation.translations == 0 {
+            return Err(bad(
+                "segmentation",
+                "rotations and translations must be at least 1".into(),
+            ));
+        }
+        if self.inputs.dem.is_empty() {
+            return Err(bad(
+                "inputs.dem",
+                "name at least one DEM file (GeoTIFF)".into(),
+            ));
+        }
+        let mut names = std::collections::BTreeSet::new();
+        for (i, c) in self.features.iter().enumerate() {
+            c.validate()
+                .map_err(|m| bad(&format!("features[{i}]"), m))?;
+            if !names.insert(c.name.as_str()) {
+                return Err(bad(
+                    &format!("features[{i}].name"),
+                    format!("class `{}` is defined twice", c.name),
+                ));
+            }
+        }
+        for (i, p) in self.priorities.iter().enumerate() {
+            if !names.contains(p.as_str()) {
+                let known: Vec<_> = names.iter().copied().collect();
+                return Err(bad(
+                    &format!("priorities[{i}]"),
+                    format!("unknown class `{p}`; the classes are: {}", known.join(", ")),
+                ));
+            }
+        }
+        Ok(())
+    }
+}

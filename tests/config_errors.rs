@@ -1,0 +1,129 @@
+//! A broken config gives one clear message and exit code 2.
+
+mod common;
+use common::*;
+
+fn fails_with(text: &str, args_before: &str, expect: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "model.json", text);
+    let out = landscaper(&[args_before, cfg.to_str().unwrap()]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "exit code; stderr: {err}");
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with("error:")).count(),
+        1,
+        "one message: {err}"
+    );
+    for e in expect {
+        assert!(err.contains(e), "stderr should contain {e:?}: {err}");
+    }
+    assert!(err.contains("model.json"), "names the file: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+const OK: &str =
+    r#"{ "region": { "bbox": [1.56, 42.50, 1.62, 42.55] }, "inputs": { "dem": ["a.tif"] } }"#;
+
+#[test]
+fn bad_json() {
+    fails_with(
+        "{ \"region\": { \"bbox\": [1, 2, 3, 4] },\n  \"inputs\": { \"dem\": [\"a.tif\"] ",
+        "check",
+        &["model.json:2:", "EOF"],
+    );
+}
+
+#[test]
+fn wrong_type() {
+    let text = OK.replace("\"inputs\"", "\"scale\": \"big\",\n \"inputs\"");
+    fails_with(
+        &text,
+        "check",
+        &[
+            "model.json:1:",
+            "scale",
+            "invalid type: string \"big\", expected f64",
+        ],
+    );
+}
+
+#[test]
+fn unknown_field() {
+    let text = OK.replace("\"inputs\"", "\"fit_ofset_mm\": 0.3, \"inputs\"");
+    fails_with(
+        &text,
+        "check",
+        &["unknown field `fit_ofset_mm`", "fit_offset_mm"],
+    );
+}
+
+#[test]
+fn unknown_nested_field_names_its_path() {
+    let text = OK.replace("\"inputs\"", "\"printer\": { \"bed\": { \"rectangle\": [200, 250] }, \"max_hieght_mm\": 180 }, \"inputs\"");
+    fails_with(
+        &text,
+        "check",
+        &["printer", "unknown field `max_hieght_mm`", "max_height_mm"],
+    );
+}
+
+#[test]
+fn invalid_value() {
+    let text = OK.replace("\"inputs\"", "\"scale\": -5, \"inputs\"");
+    fails_with(&text, "check", &["scale", "positive"]);
+    let text = OK.replace("[1.56, 42.50, 1.62, 42.55]", "[1.62, 42.50, 1.56, 42.55]");
+    fails_with(&text, "check", &["region.bbox", "min < max"]);
+    let text = OK.replace("\"inputs\"", "\"priorities\": [\"lakes\"], \"inputs\"");
+    fails_with(
+        &text,
+        "check",
+        &["priorities[0]", "unknown class `lakes`", "water"],
+    );
+}
+
+#[test]
+fn bad_tag_rule() {
+    let text = OK.replace(
+        "\"inputs\"",
+        r#""features": [{ "name": "w", "tags": ["natural="], "kind": "area" }], "inputs""#,
+    );
+    fails_with(&text, "check", &["features[0]", "tag rule `natural=`"]);
+}
+
+#[test]
+fn missing_input_file() {
+    fails_with(
+        OK,
+        "check",
+        &["a.tif", "cannot open the DEM input", "inputs"],
+    );
+    fails_with(OK, "build", &["a.tif"]);
+}
+
+#[test]
+fn missing_config_file() {
+    let out = landscaper(&["check", "/nonexistent/model.json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("/nonexistent/model.json: cannot read the config"));
+}
+
+#[test]
+fn schema_is_json_schema_of_the_config() {
+    let out = landscaper(&["schema"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let props = v["properties"].as_object().unwrap();
+    for field in [
+        "region",
+        "scale",
+        "printer",
+        "inputs",
+        "features",
+        "fit_offset_mm",
+        "segmentation",
+        "output",
+    ] {
+        assert!(props.contains_key(field), "{field}");
+    }
+    assert_eq!(v["additionalProperties"], serde_json::json!(false));
+}
