@@ -176,15 +176,13 @@ impl Dag {
 
     /// Upstream stages of `n`, in the order they were given to [`Dag::add`].
     pub fn deps(&self, n: NodeIndex) -> Vec<NodeIndex> {
+        use petgraph::visit::EdgeRef;
         let mut edges: Vec<_> = self
             .graph
             .edges_directed(n, petgraph::Direction::Incoming)
             .collect();
-        edges.sort_by_key(|e| petgraph::visit::EdgeRef::id(e));
-        edges
-            .into_iter()
-            .map(|e| petgraph::visit::EdgeRef::source(&e))
-            .collect()
+        edges.sort_by_key(EdgeRef::id);
+        edges.into_iter().map(|e| e.source()).collect()
     }
 
     /// Stages in topological order, and every key. Fails if an input file cannot be read.

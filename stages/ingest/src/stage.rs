@@ -468,6 +468,13 @@ fn read_osm(p: &IngestParams, progress: &dyn ProgressSink) -> Result<OsmRead, In
         }
         progress.inc(1);
     }
+    if objects.is_empty() && !p.osm.is_empty() {
+        let names: Vec<_> = p.osm.iter().map(|f| f.display().to_string()).collect();
+        tracing::warn!(
+            "{}: no OSM objects of any feature class in the region; the model will be bare terrain (is this the right extract?)",
+            names.join(", ")
+        );
+    }
     Ok((objects.into_values().collect(), counts, issues))
 }
 

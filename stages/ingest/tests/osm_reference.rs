@@ -71,7 +71,13 @@ const REFERENCES: [Reference; 2] = [
 
 fn count(objs: &[OsmObject], key: &str, value: &str, geom: &str) -> u64 {
     objs.iter()
-        .filter(|o| if geom == "area" { is_area(o) } else { is_line(o) })
+        .filter(|o| {
+            if geom == "area" {
+                is_area(o)
+            } else {
+                is_line(o)
+            }
+        })
         .filter(|o| has(o, key, value))
         .count() as u64
 }
@@ -85,12 +91,23 @@ fn osmium_counts(file: &Path) -> [u64; 6] {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("all.geojsonseq");
     let status = std::process::Command::new("osmium")
-        .args(["export", "-f", "geojsonseq", "--attributes=type,id", "-O", "-o"])
+        .args([
+            "export",
+            "-f",
+            "geojsonseq",
+            "--attributes=type,id",
+            "-O",
+            "-o",
+        ])
         .arg(&out)
         .arg(file)
         .status()
         .expect("run osmium");
-    assert!(status.success(), "osmium export failed on {}", file.display());
+    assert!(
+        status.success(),
+        "osmium export failed on {}",
+        file.display()
+    );
     let text = std::fs::read_to_string(&out).unwrap();
     let mut counts = [0u64; 6];
     for line in text.lines() {
@@ -141,10 +158,17 @@ fn counts_match_osmium() {
                 r.extra[i]
             );
             if let Some(lc) = live_counts {
-                assert_eq!(lc[i], r.osmium[i], "{}: live osmium count for {k}={v} changed", r.file);
+                assert_eq!(
+                    lc[i], r.osmium[i],
+                    "{}: live osmium count for {k}={v} changed",
+                    r.file
+                );
             }
         }
-        eprintln!("{}: (read_osm, osmium, extra) {report:?}; stats {stats:?}", r.file);
+        eprintln!(
+            "{}: (read_osm, osmium, extra) {report:?}; stats {stats:?}",
+            r.file
+        );
     }
 }
 
@@ -160,6 +184,10 @@ fn element_counts_match_readme() {
             continue;
         };
         let (_, stats) = read_all(&path);
-        assert_eq!((stats.nodes, stats.ways, stats.relations), (nodes, ways, relations), "{file}");
+        assert_eq!(
+            (stats.nodes, stats.ways, stats.relations),
+            (nodes, ways, relations),
+            "{file}"
+        );
     }
 }

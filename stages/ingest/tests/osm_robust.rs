@@ -121,6 +121,9 @@ fn corrupt_uncompressed_pbf() {
     assert!(status.success());
     let data = std::fs::read(&raw).unwrap();
     let (ok, err, panicked) = run_cases("andorra-raw.osm.pbf", &data, 0x5EED, 60);
-    eprintln!("andorra-raw.osm.pbf: {ok} read, {err} errors, {} panics", panicked.len());
+    eprintln!(
+        "andorra-raw.osm.pbf: {ok} read, {err} errors, {} panics",
+        panicked.len()
+    );
     assert!(panicked.is_empty(), "read_osm panicked on: {panicked:#?}");
 }

@@ -45,7 +45,11 @@ fn multipolygon_cases() {
     check_valid(a);
     assert_eq!(a.0.len(), 1);
     assert_eq!(a.0[0].interiors().len(), 0);
-    assert!(close(a.unsigned_area(), 1.0, 1e-12), "{}", a.unsigned_area());
+    assert!(
+        close(a.unsigned_area(), 1.0, 1e-12),
+        "{}",
+        a.unsigned_area()
+    );
     assert_eq!(a.0[0].exterior().0.len(), 5);
 
     // B: lake / island / pond.
@@ -54,7 +58,11 @@ fn multipolygon_cases() {
     assert_eq!(b.0.len(), 2, "lake with hole + pond");
     let holes: usize = b.0.iter().map(|p| p.interiors().len()).sum();
     assert_eq!(holes, 1);
-    assert!(close(b.unsigned_area(), 13.0, 1e-12), "{}", b.unsigned_area());
+    assert!(
+        close(b.unsigned_area(), 13.0, 1e-12),
+        "{}",
+        b.unsigned_area()
+    );
 
     // C: missing member, present members still close.
     let c = area_of(&objs, rel, 102);
@@ -70,7 +78,11 @@ fn multipolygon_cases() {
     let d = area_of(&objs, rel, 105);
     check_valid(d);
     assert_eq!(d.0.len(), 1);
-    assert!(close(d.unsigned_area(), 1.0 + 5e-8, 1e-12), "{}", d.unsigned_area());
+    assert!(
+        close(d.unsigned_area(), 1.0 + 5e-8, 1e-12),
+        "{}",
+        d.unsigned_area()
+    );
     // E: big gap, dropped.
     assert!(find(&objs, rel, 106).is_none());
 
@@ -105,12 +117,23 @@ fn multipolygon_cases() {
     assert_eq!(stats.ways, 17);
     assert_eq!(stats.relations, 8);
     assert_eq!(stats.kept, 5);
-    assert_eq!(stats.skipped.get("missing member way"), Some(&2), "{stats:?}");
+    assert_eq!(
+        stats.skipped.get("missing member way"),
+        Some(&2),
+        "{stats:?}"
+    );
     assert_eq!(stats.skipped.get("unclosed ring"), Some(&1), "{stats:?}");
     assert_eq!(stats.repaired.get("closed gap"), Some(&1), "{stats:?}");
-    assert_eq!(stats.repaired.get("assembled from members present"), Some(&1));
+    assert_eq!(
+        stats.repaired.get("assembled from members present"),
+        Some(&1)
+    );
     assert_eq!(stats.skipped.values().sum::<u64>(), 3, "{stats:?}");
-    assert_eq!(stats.repaired.get("self-intersection fixed"), None, "{stats:?}");
+    assert_eq!(
+        stats.repaired.get("self-intersection fixed"),
+        None,
+        "{stats:?}"
+    );
 }
 
 #[test]
@@ -152,15 +175,24 @@ fn way_cases() {
     }
     assert!(find(&objs, way, 6).is_none());
     assert!(find(&objs, way, 7).is_none());
-    assert!(matches!(find(&objs, way, 8).unwrap().geometry, OsmGeometry::Line(_)));
+    assert!(matches!(
+        find(&objs, way, 8).unwrap().geometry,
+        OsmGeometry::Line(_)
+    ));
     assert!(find(&objs, way, 9).is_none(), "untagged");
-    assert!(matches!(find(&objs, way, 10).unwrap().geometry, OsmGeometry::Line(_)));
+    assert!(matches!(
+        find(&objs, way, 10).unwrap().geometry,
+        OsmGeometry::Line(_)
+    ));
     let farm = find(&objs, way, 13).unwrap();
     assert_eq!(farm.tag("name"), Some("Fish & Chips field"));
     assert_eq!(farm.tags[0].0, "landuse", "tags sorted by key");
 
     let bench = find(&objs, ObjKind::Node, 500).expect("point");
-    assert_eq!(bench.geometry, OsmGeometry::Point(geo_types::Point::new(7.5, 0.25)));
+    assert_eq!(
+        bench.geometry,
+        OsmGeometry::Point(geo_types::Point::new(7.5, 0.25))
+    );
     assert_eq!(stats.skipped.get("missing nodes"), Some(&2), "{stats:?}");
     assert_eq!(objs.len(), 9);
     assert_eq!(stats.kept, 9);
@@ -228,11 +260,16 @@ fn gzip_and_errors() {
     let e = read_osm(&trunc, &ReadOptions::default()).unwrap_err();
     let msg = e.to_string();
     assert!(matches!(e, OsmError::Xml { .. }), "{msg}");
-    assert!(msg.contains("t.osm") && msg.contains("malformed OSM XML"), "{msg}");
+    assert!(
+        msg.contains("t.osm") && msg.contains("malformed OSM XML"),
+        "{msg}"
+    );
 
     let html = dir.path().join("page.osm");
     std::fs::write(&html, "<html><body>404</body></html>").unwrap();
-    let msg = read_osm(&html, &ReadOptions::default()).unwrap_err().to_string();
+    let msg = read_osm(&html, &ReadOptions::default())
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("root element is <html>"), "{msg}");
 
     let junk = dir.path().join("junk.bin");

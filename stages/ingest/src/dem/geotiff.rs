@@ -357,7 +357,7 @@ fn read_transform(
     // (x, y) of raster point (i, j) = (a*i + b*j + c, d*i + e*j + f).
     let (a, b, c, d, e, f) = match (scale, tie, matrix) {
         (Some(s), Some(t), _) if s.len() >= 2 && t.len() >= 6 => {
-            if t.len() > 6 && t.len() >= 12 {
+            if t.len() >= 12 {
                 return Err(bad(format!(
                     "{} tiepoints (ground control points) instead of one tiepoint and a pixel scale",
                     t.len() / 6

@@ -294,10 +294,14 @@ pub enum DemError {
 
 /// Reads a DEM file.
 ///
-/// * `.tif` / `.tiff`: the pure-Rust GeoTIFF reader (see the module
-///   `geotiff` docs: Int8..Int32, UInt8..UInt32, Float32/64; strips or tiles;
-///   none, DEFLATE, LZW and the other compressions of the `tiff` crate,
-///   predictors 1–3; GDAL_NODATA).
+/// * `.tif` / `.tiff`: the pure-Rust GeoTIFF reader: Int8/16/32,
+///   UInt8/16/32, Float32/64 (band 1 of multi-band files); strips or tiles;
+///   no compression, DEFLATE, LZW, PackBits (the `tiff` crate's codecs);
+///   predictors 1–3; little- or big-endian, BigTIFF; georeferencing from
+///   ModelPixelScale + ModelTiepoint or an unrotated ModelTransformation,
+///   PixelIsArea or PixelIsPoint; CRS from the GeoKeys (EPSG 4326, 4258,
+///   326zz, 327zz, 25828–25838); nodata from GDAL_NODATA. Corrupt or
+///   truncated files give an error, never a panic.
 /// * `.hgt`: SRTM tiles (1201² or 3601² big-endian Int16, nodata -32768,
 ///   EPSG:4326, SW corner from a name like `N42E001`).
 /// * anything else: GDAL with feature `gdal`, otherwise

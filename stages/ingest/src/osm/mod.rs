@@ -138,6 +138,7 @@ pub struct ReadOptions<'a> {
     /// key, as early as possible (before any geometry is built). Relations are
     /// asked with their own tags; old-style multipolygons with the tags of
     /// their outer ways (plus `type=multipolygon`).
+    #[allow(clippy::type_complexity)]
     pub wanted: &'a (dyn Fn(&[(&str, &str)]) -> bool + Sync),
     /// Whether tagged nodes are returned as [`OsmGeometry::Point`] objects.
     pub points: bool,
@@ -283,9 +284,7 @@ pub fn read_osm(path: &Path, opts: &ReadOptions) -> Result<(Vec<OsmObject>, OsmS
         xml::read(path, true, opts)?
     } else if trimmed.starts_with('<') {
         xml::read(path, false, opts)?
-    } else if head.len() >= 8 && head.windows(9).any(|w| w == b"OSMHeader") {
-        pbf::read(path, opts)?
-    } else if name.ends_with(".pbf") {
+    } else if head.windows(9).any(|w| w == b"OSMHeader") || name.ends_with(".pbf") {
         pbf::read(path, opts)?
     } else if name.ends_with(".osm") || name.ends_with(".xml") {
         xml::read(path, false, opts)?
@@ -304,6 +303,9 @@ pub fn read_osm(path: &Path, opts: &ReadOptions) -> Result<(Vec<OsmObject>, OsmS
     };
     Ok(collected.finish(opts))
 }
+
+/// The tag filter as the internals take it (lifetime elided, not `'static`).
+pub(crate) type Filter<'a> = dyn Fn(&[(&str, &str)]) -> bool + Sync + 'a;
 
 /// Tags owned, sorted by key.
 pub(crate) type Tags = Vec<(String, String)>;
@@ -370,10 +372,7 @@ fn is_bookkeeping(key: &str) -> bool {
 
 /// Decides whether a relation with these (key-sorted) tags is a candidate:
 /// `Some(old_style)` or `None` when it is not wanted.
-pub(crate) fn classify_relation(
-    tags: &[(&str, &str)],
-    wanted: &(dyn Fn(&[(&str, &str)]) -> bool + Sync),
-) -> Option<bool> {
+pub(crate) fn classify_relation(tags: &[(&str, &str)], wanted: &Filter) -> Option<bool> {
     let ty = tags.iter().find(|(k, _)| *k == "type").map(|(_, v)| *v)?;
     if ty != "multipolygon" && ty != "boundary" {
         return None;
@@ -385,10 +384,7 @@ pub(crate) fn classify_relation(
 }
 
 /// Whether a way with these tags is wanted on its own.
-pub(crate) fn way_wanted(
-    tags: &[(&str, &str)],
-    wanted: &(dyn Fn(&[(&str, &str)]) -> bool + Sync),
-) -> bool {
+pub(crate) fn way_wanted(tags: &[(&str, &str)], wanted: &Filter) -> bool {
     !tags.is_empty() && wanted(tags)
 }
 
@@ -483,7 +479,7 @@ impl Collected {
     /// Resolves old-style multipolygons once their member ways are known:
     /// gives them the tags common to their tagged outer ways, drops those
     /// that are not wanted, and marks the outer ways as suppressed.
-    pub(crate) fn resolve_old_style(&mut self, wanted: &(dyn Fn(&[(&str, &str)]) -> bool + Sync)) {
+    pub(crate) fn resolve_old_style(&mut self, wanted: &Filter) {
         let ways = &self.ways;
         let suppressed = &mut self.suppressed;
         self.relations.retain_mut(|rel| {

@@ -89,6 +89,9 @@ pub(crate) fn join_by_id(pieces: &[&[i64]]) -> Joined {
     out
 }
 
+/// A chain of coordinates with a flag.
+pub(crate) type FlaggedChain = (Vec<Coord<f64>>, bool);
+
 fn dist2(a: Coord<f64>, b: Coord<f64>) -> f64 {
     (a.x - b.x).powi(2) + (a.y - b.y).powi(2)
 }
@@ -99,10 +102,7 @@ fn dist2(a: Coord<f64>, b: Coord<f64>) -> f64 {
 /// that stay open remain in `open`.
 /// Each chain carries a flag (e.g. "made of inner members only") that is
 /// and-ed when chains are joined.
-pub(crate) fn close_gaps(
-    open: &mut Vec<(Vec<Coord<f64>>, bool)>,
-    tol: f64,
-) -> (Vec<(Vec<Coord<f64>>, bool)>, u64) {
+pub(crate) fn close_gaps(open: &mut Vec<FlaggedChain>, tol: f64) -> (Vec<FlaggedChain>, u64) {
     let tol2 = tol * tol;
     let mut closed = Vec::new();
     let mut gaps = 0;

@@ -36,10 +36,13 @@ enum Current {
     },
 }
 
+/// A relation as parsed: id, way members, tags.
+type ParsedRelation = (i64, Vec<(i64, Role)>, Tags);
+
 struct Parsed {
     nodes: HashMap<i64, Coord<f64>>,
     ways: HashMap<i64, (Vec<i64>, Tags)>,
-    relations: Vec<(i64, Vec<(i64, Role)>, Tags)>,
+    relations: Vec<ParsedRelation>,
     points: Vec<(i64, Tags, Coord<f64>)>,
     bad_coords: u64,
 }

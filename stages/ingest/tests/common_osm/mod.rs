@@ -9,7 +9,11 @@ use landscaper_ingest::osm::{read_osm, OsmGeometry, OsmObject, OsmStats, ReadOpt
 /// `None` after printing "skipped: missing <path>" when it is absent. With
 /// the `CI` environment variable set, a missing file is a failure.
 pub fn data_file(rel: &str) -> Option<PathBuf> {
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/")).join(rel);
+    let path = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/"
+    ))
+    .join(rel);
     if path.is_file() {
         return Some(path);
     }
