@@ -19,15 +19,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let runs: usize = std::env::var("LANDSCAPER_BENCH_RUNS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(5);
+    let runs: usize = std::env::var("LANDSCAPER_BENCH_RUNS").ok().and_then(|s| s.parse().ok()).unwrap_or(5);
     let tmp = tempfile::tempdir().expect("temp dir");
-    println!(
-        "{:<10} {:<12} {:>10} {:>10}",
-        "config", "stage", "median s", "min s"
-    );
+    println!("{:<10} {:<12} {:>10} {:>10}", "config", "stage", "median s", "min s");
     for name in ["andorra", "bayreuth"] {
         let path = root.join("configs").join(format!("{name}.json"));
         let cfg = match Config::load(&path) {
@@ -37,23 +31,12 @@ fn main() {
                 continue;
             }
         };
-        if let Some(missing) = cfg
-            .inputs
-            .dem
-            .iter()
-            .chain(&cfg.inputs.osm)
-            .find(|p| !p.exists())
-        {
+        if let Some(missing) = cfg.inputs.dem.iter().chain(&cfg.inputs.osm).find(|p| !p.exists()) {
             eprintln!("skipped {name}: missing {}", missing.display());
             continue;
         }
         let out = tmp.path().join(name);
-        let cold = BuildOptions {
-            out: Some(out.clone()),
-            no_cache: true,
-            quiet: true,
-            ..Default::default()
-        };
+        let cold = BuildOptions { out: Some(out.clone()), no_cache: true, quiet: true, ..Default::default() };
         let mut per_stage: Vec<(&'static str, Vec<f64>)> = Vec::new();
         let mut totals = Vec::new();
         for _ in 0..runs {
@@ -69,10 +52,7 @@ fn main() {
         }
         for (stage, v) in &per_stage {
             let min = v.iter().copied().fold(f64::INFINITY, f64::min);
-            println!(
-                "{name:<10} {stage:<12} {:>10.3} {min:>10.3}",
-                median(v.clone())
-            );
+            println!("{name:<10} {stage:<12} {:>10.3} {min:>10.3}", median(v.clone()));
         }
         println!("{name:<10} {:<12} {:>10.3}", "build cold", median(totals));
         let warm = BuildOptions {
@@ -85,11 +65,7 @@ fn main() {
         let t = Instant::now();
         let (report, _) = build(&cfg, &warm).expect("build");
         assert!(report.stages.iter().all(|s| s.cache == CacheState::Hit));
-        println!(
-            "{name:<10} {:<12} {:>10.3}",
-            "build warm",
-            t.elapsed().as_secs_f64()
-        );
+        println!("{name:<10} {:<12} {:>10.3}", "build warm", t.elapsed().as_secs_f64());
         for osm in &cfg.inputs.osm {
             let t = Instant::now();
             let status = std::process::Command::new("osmium")
@@ -98,11 +74,7 @@ fn main() {
                 .arg(osm)
                 .status();
             if matches!(status, Ok(s) if s.success()) {
-                println!(
-                    "{name:<10} {:<12} {:>10.3}",
-                    "osmium exp.",
-                    t.elapsed().as_secs_f64()
-                );
+                println!("{name:<10} {:<12} {:>10.3}", "osmium exp.", t.elapsed().as_secs_f64());
             }
         }
     }

@@ -83,28 +83,14 @@ pub fn open_store(dir: Option<&Path>) -> Result<Store, Error> {
 
 /// The output directory of a build.
 pub fn out_dir(cfg: &Config, opts: &BuildOptions) -> PathBuf {
-    opts.out
-        .clone()
-        .or_else(|| cfg.output.dir.clone())
-        .unwrap_or_else(|| Path::new("out").join(cfg.name()))
+    opts.out.clone().or_else(|| cfg.output.dir.clone()).unwrap_or_else(|| Path::new("out").join(cfg.name()))
 }
 
 /// Checks that every input file of a config exists and can be read.
 pub fn check_inputs(cfg: &Config) -> Result<(), Error> {
     use std::io::Read;
-    let files = cfg
-        .inputs
-        .dem
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (p, "dem", i));
-    let files = files.chain(
-        cfg.inputs
-            .osm
-            .iter()
-            .enumerate()
-            .map(|(i, p)| (p, "osm", i)),
-    );
+    let files = cfg.inputs.dem.iter().enumerate().map(|(i, p)| (p, "dem", i));
+    let files = files.chain(cfg.inputs.osm.iter().enumerate().map(|(i, p)| (p, "osm", i)));
     for (path, what, i) in files {
         let fail = |msg: String| {
             Error::Input(format!(
@@ -113,12 +99,8 @@ pub fn check_inputs(cfg: &Config) -> Result<(), Error> {
                 path.display()
             ))
         };
-        let mut f = std::fs::File::open(path).map_err(|e| {
-            fail(format!(
-                "cannot open the {} input: {e}",
-                what.to_uppercase()
-            ))
-        })?;
+        let mut f = std::fs::File::open(path)
+            .map_err(|e| fail(format!("cannot open the {} input: {e}", what.to_uppercase())))?;
         let mut head = [0u8; 16];
         match f.read(&mut head) {
             Ok(0) => return Err(fail("the file is empty".into())),
@@ -132,38 +114,27 @@ pub fn check_inputs(cfg: &Config) -> Result<(), Error> {
 /// Builds a model; returns the report that was written to `OUT/report.json`.
 pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Error> {
     check_inputs(cfg)?;
-    let store = if opts.no_cache {
-        None
-    } else {
-        Some(open_store(opts.cache_dir.as_deref())?)
-    };
+    let store = if opts.no_cache { None } else { Some(open_store(opts.cache_dir.as_deref())?) };
     let mut p = Pipeline::new(cfg);
-    let want = if opts.debug_geojson {
-        vec![p.ingest]
-    } else {
-        vec![]
-    };
+    let want = if opts.debug_geojson { vec![p.ingest, p.triangulate, p.mark] } else { vec![] };
     let run = p.dag.run(store.as_ref(), &want, opts.quiet)?;
     let records: Vec<StageRecord> = run.records(&p.dag);
     let out = out_dir(cfg, opts);
     let write = |rel: &str, bytes: &[u8]| {
         let path = out.join(rel);
-        write_atomic(&path, bytes)
-            .map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))
+        write_atomic(&path, bytes).map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))
     };
     if opts.debug_geojson {
-        let ingested: &landscaper_ingest::Ingested =
-            run.output(p.ingest).expect("ingest output was asked for");
-        write(
-            "debug/ingest.geojson",
-            landscaper_ingest::geojson(&ingested.terrain).as_bytes(),
-        )?;
+        let (i, t, m) = (
+            run.output(p.ingest).expect("asked for"),
+            run.output(p.triangulate).expect("asked for"),
+            run.output(p.mark).expect("asked for"),
+        );
+        write("debug/ingest.geojson", crate::debug::ingest(i).as_bytes())?;
+        write("debug/mark.geojson", crate::debug::mark(i, t, m).as_bytes())?;
     }
-    let report = Report {
-        model: cfg.name().to_string(),
-        landscaper_version: env!("CARGO_PKG_VERSION"),
-        stages: records,
-    };
+    let report =
+        Report { model: cfg.name().to_string(), landscaper_version: env!("CARGO_PKG_VERSION"), stages: records };
     let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Internal(e.to_string()))?;
     write("report.json", json.as_bytes())?;
     Ok((report, out))

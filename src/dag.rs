@@ -41,17 +41,13 @@ pub struct Inputs<'a>(&'a [Output]);
 impl Inputs<'_> {
     /// The i-th upstream output as its concrete type.
     pub fn get<T: 'static>(&self, i: usize) -> &T {
-        self.0[i].downcast_ref::<T>().unwrap_or_else(|| {
-            panic!(
-                "upstream output {i} is not a {}",
-                std::any::type_name::<T>()
-            )
-        })
+        self.0[i]
+            .downcast_ref::<T>()
+            .unwrap_or_else(|| panic!("upstream output {i} is not a {}", std::any::type_name::<T>()))
     }
 }
 
-type Exec =
-    Box<dyn Fn(&Inputs, &Progress) -> Result<(Output, Vec<u8>, String), RunError> + Send + Sync>;
+type Exec = Box<dyn Fn(&Inputs, &Progress) -> Result<(Output, Vec<u8>, String), RunError> + Send + Sync>;
 type Decode = Box<dyn Fn(&[u8]) -> Result<Output, String> + Send + Sync>;
 
 /// One stage of the DAG.
@@ -71,13 +67,7 @@ pub struct Node {
 impl Node {
     /// A stage producing `T`. `summary` turns its output into the figures of
     /// the run report.
-    pub fn new<T, F, S>(
-        name: &'static str,
-        version: u32,
-        params: serde_json::Value,
-        run: F,
-        summary: S,
-    ) -> Node
+    pub fn new<T, F, S>(name: &'static str, version: u32, params: serde_json::Value, run: F, summary: S) -> Node
     where
         T: Serialize + DeserializeOwned + Send + Sync + 'static,
         F: Fn(&Inputs, &Progress) -> Result<T, RunError> + Send + Sync + 'static,
@@ -90,16 +80,11 @@ impl Node {
             files: Vec::new(),
             exec: Box::new(move |inputs, progress| {
                 let out = run(inputs, progress)?;
-                let bytes =
-                    codec::encode(&out).map_err(|e| RunError::Internal(format!("{name}: {e}")))?;
+                let bytes = codec::encode(&out).map_err(|e| RunError::Internal(format!("{name}: {e}")))?;
                 let summary = summary(&out).to_string();
                 Ok((Arc::new(out) as Output, bytes, summary))
             }),
-            decode: Box::new(|b| {
-                codec::decode::<T>(b)
-                    .map(|v| Arc::new(v) as Output)
-                    .map_err(|e| e.to_string())
-            }),
+            decode: Box::new(|b| codec::decode::<T>(b).map(|v| Arc::new(v) as Output).map_err(|e| e.to_string())),
         }
     }
 
@@ -144,11 +129,7 @@ pub struct Dag {
 
 impl Default for Dag {
     fn default() -> Self {
-        Dag {
-            graph: DiGraph::new(),
-            order: Vec::new(),
-            keys: BTreeMap::new(),
-        }
+        Dag { graph: DiGraph::new(), order: Vec::new(), keys: BTreeMap::new() }
     }
 }
 
@@ -177,10 +158,7 @@ impl Dag {
     /// Upstream stages of `n`, in the order they were given to [`Dag::add`].
     pub fn deps(&self, n: NodeIndex) -> Vec<NodeIndex> {
         use petgraph::visit::EdgeRef;
-        let mut edges: Vec<_> = self
-            .graph
-            .edges_directed(n, petgraph::Direction::Incoming)
-            .collect();
+        let mut edges: Vec<_> = self.graph.edges_directed(n, petgraph::Direction::Incoming).collect();
         edges.sort_by_key(EdgeRef::id);
         edges.into_iter().map(|e| e.source()).collect()
     }
@@ -201,15 +179,14 @@ impl Dag {
     fn compute_key(&self, n: NodeIndex) -> Result<Key, RunError> {
         let node = &self.graph[n];
         let mut k = KeyBuilder::new("landscaper-stage-v1");
+        // A new release never trusts an older release's blobs, even where a stage forgot to bump its version.
+        k.field("landscaper", env!("CARGO_PKG_VERSION").as_bytes());
         k.field("name", node.name.as_bytes());
         k.field("version", &node.version.to_le_bytes());
         k.field("params", canonical_json(&node.params).as_bytes());
         for f in &node.files {
             let h = hash_file(f).map_err(|e| {
-                RunError::Input(format!(
-                    "{}: cannot read input file: {e}; check the path in the config",
-                    f.display()
-                ))
+                RunError::Input(format!("{}: cannot read input file: {e}; check the path in the config", f.display()))
             })?;
             k.key("file", &h);
         }
@@ -221,17 +198,9 @@ impl Dag {
 
     /// Runs the DAG against a store (or none, for `--no-cache`), returning each
     /// stage's record in topological order and the outputs of `want`.
-    pub fn run(
-        &mut self,
-        store: Option<&Store>,
-        want: &[NodeIndex],
-        quiet: bool,
-    ) -> Result<Run, RunError> {
+    pub fn run(&mut self, store: Option<&Store>, want: &[NodeIndex], quiet: bool) -> Result<Run, RunError> {
         let order = self.resolve()?;
-        let mut run = Run {
-            outputs: BTreeMap::new(),
-            records: BTreeMap::new(),
-        };
+        let mut run = Run { outputs: BTreeMap::new(), records: BTreeMap::new() };
         // Hits are known up front; a stage is decoded only when needed.
         for (n, key) in &order {
             if let Some(summary) = store.and_then(|s| s.summary(self.graph[*n].name, key)) {
@@ -248,25 +217,14 @@ impl Dag {
         }
         // Every stage that is not a hit must run, and so must everything it needs.
         let mut needed: Vec<NodeIndex> = want.to_vec();
-        needed.extend(
-            order
-                .iter()
-                .filter(|(n, _)| !run.records.contains_key(n))
-                .map(|(n, _)| *n),
-        );
+        needed.extend(order.iter().filter(|(n, _)| !run.records.contains_key(n)).map(|(n, _)| *n));
         for n in needed {
             self.obtain(n, store, &mut run, quiet)?;
         }
         Ok(run)
     }
 
-    fn obtain(
-        &self,
-        n: NodeIndex,
-        store: Option<&Store>,
-        run: &mut Run,
-        quiet: bool,
-    ) -> Result<Output, RunError> {
+    fn obtain(&self, n: NodeIndex, store: Option<&Store>, run: &mut Run, quiet: bool) -> Result<Output, RunError> {
         if let Some(o) = run.outputs.get(&n) {
             return Ok(o.clone());
         }
@@ -275,22 +233,15 @@ impl Dag {
         let start = Instant::now();
         if let Some(store) = store {
             if run.records.contains_key(&n) {
-                match store
-                    .get(node.name, &key)
-                    .map_err(|e| RunError::Internal(e.to_string()))?
-                {
+                match store.get(node.name, &key).map_err(|e| RunError::Internal(e.to_string()))? {
                     Lookup::Hit(blob) => match (node.decode)(&blob.payload) {
                         Ok(out) => {
                             tracing::debug!(stage = node.name, "loaded from the cache");
-                            run.records.get_mut(&n).unwrap().seconds =
-                                start.elapsed().as_secs_f64();
+                            run.records.get_mut(&n).unwrap().seconds = start.elapsed().as_secs_f64();
                             run.outputs.insert(n, out.clone());
                             return Ok(out);
                         }
-                        Err(e) => tracing::warn!(
-                            stage = node.name,
-                            "cache blob does not decode ({e}); recomputing"
-                        ),
+                        Err(e) => tracing::warn!(stage = node.name, "cache blob does not decode ({e}); recomputing"),
                     },
                     Lookup::Corrupt(why) => {
                         tracing::warn!(stage = node.name, "corrupt cache blob ({why}); recomputing")
@@ -319,16 +270,8 @@ impl Dag {
             }
         }
         let summary = serde_json::from_str(&summary).unwrap_or(serde_json::Value::Null);
-        run.records.insert(
-            n,
-            StageRecord {
-                name: node.name,
-                cache: CacheState::Miss,
-                key: key.hex(),
-                seconds,
-                summary,
-            },
-        );
+        run.records
+            .insert(n, StageRecord { name: node.name, cache: CacheState::Miss, key: key.hex(), seconds, summary });
         run.outputs.insert(n, out.clone());
         Ok(out)
     }
@@ -348,10 +291,7 @@ impl Run {
 
     /// Records in topological order.
     pub fn records(&self, dag: &Dag) -> Vec<StageRecord> {
-        dag.order
-            .iter()
-            .filter_map(|n| self.records.get(n).cloned())
-            .collect()
+        dag.order.iter().filter_map(|n| self.records.get(n).cloned()).collect()
     }
 }
 

@@ -4,10 +4,12 @@
 //! * [`pipeline`] wires the stages (crates under `stages/`) into one DAG;
 //! * [`dag`] runs a DAG against the content-addressed cache (`cache/`);
 //! * [`build`] is what `landscaper build` does: run, then write the outputs;
+//! * [`debug`] writes `--debug-geojson` files;
 //! * [`report`] writes `report.json` and the terminal table;
 //! * [`progress`] draws progress bars.
 pub mod build;
 pub mod dag;
+pub mod debug;
 pub mod pipeline;
 pub mod progress;
 pub mod report;

@@ -9,11 +9,7 @@ use landscaper::pipeline::Pipeline;
 use landscaper_model::Config;
 
 #[derive(Parser)]
-#[command(
-    name = "landscaper",
-    version,
-    about = "Turns a piece of the Earth into a 3D-printable scale model"
-)]
+#[command(name = "landscaper", version, about = "Turns a piece of the Earth into a 3D-printable scale model")]
 struct Cli {
     /// More log output (-v: info, -vv: debug). RUST_LOG overrides.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
@@ -103,30 +99,14 @@ fn init_logging(verbose: u8, quiet: bool) {
     };
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
-    tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
-        .with_target(false)
-        .init();
+    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).with_target(false).init();
 }
 
 fn run(cli: Cli) -> Result<(), Error> {
     match cli.cmd {
-        Cmd::Build {
-            config,
-            out,
-            cache_dir,
-            no_cache,
-            debug_geojson,
-        } => {
+        Cmd::Build { config, out, cache_dir, no_cache, debug_geojson } => {
             let cfg = Config::load(&config)?;
-            let opts = BuildOptions {
-                out,
-                cache_dir,
-                no_cache,
-                debug_geojson,
-                quiet: cli.quiet,
-            };
+            let opts = BuildOptions { out, cache_dir, no_cache, debug_geojson, quiet: cli.quiet };
             let (report, out) = landscaper::build(&cfg, &opts)?;
             if !cli.quiet {
                 print!("{}", report.table());
@@ -150,11 +130,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         }
         Cmd::Schema => {
             let schema = schemars::schema_for!(Config);
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&schema)
-                    .map_err(|e| Error::Internal(e.to_string()))?
-            );
+            println!("{}", serde_json::to_string_pretty(&schema).map_err(|e| Error::Internal(e.to_string()))?);
             Ok(())
         }
         Cmd::Stages { config, cache_dir } => {
@@ -165,24 +141,9 @@ fn run(cli: Cli) -> Result<(), Error> {
             println!("{:<12} {:<64} {:<7} after", "stage", "key", "cached");
             for (n, key) in keys {
                 let node = p.dag.node(n);
-                let deps: Vec<_> = p
-                    .dag
-                    .deps(n)
-                    .into_iter()
-                    .map(|d| p.dag.node(d).name)
-                    .collect();
-                let cached = if store.contains(node.name, &key) {
-                    "yes"
-                } else {
-                    "no"
-                };
-                println!(
-                    "{:<12} {:<64} {:<7} {}",
-                    node.name,
-                    key.hex(),
-                    cached,
-                    deps.join(", ")
-                );
+                let deps: Vec<_> = p.dag.deps(n).into_iter().map(|d| p.dag.node(d).name).collect();
+                let cached = if store.contains(node.name, &key) { "yes" } else { "no" };
+                println!("{:<12} {:<64} {:<7} {}", node.name, key.hex(), cached, deps.join(", "));
             }
             Ok(())
         }
@@ -214,11 +175,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                     let (n, bytes) = store
                         .gc(&|stage, key| live.contains(&(stage.to_string(), *key)))
                         .map_err(|e| Error::Internal(e.to_string()))?;
-                    println!(
-                        "removed {n} blobs ({}); kept what {} config(s) reach",
-                        human(bytes),
-                        configs.len()
-                    );
+                    println!("removed {n} blobs ({}); kept what {} config(s) reach", human(bytes), configs.len());
                 }
             }
             Ok(())

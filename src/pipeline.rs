@@ -4,12 +4,16 @@
 //! | stage  | reads from the config                                  | inputs |
 //! |--------|--------------------------------------------------------|--------|
 //! | ingest | region, crs, scale, vertical exaggeration, base, class selection and path widths | DEM and OSM file contents |
+//! | triangulate | `triangulation` (max error, max edge) | ingest |
+//! | mark | `priorities` (as class indices), `min_overlap_mm2` | ingest, triangulate |
 //!
-//! The later stages (triangulate, mark, segment, design, pack) join this table
-//! as they land; see ARCHITECTURE.md.
+//! The later stages (segment, design, pack) join this table as they land;
+//! see ARCHITECTURE.md.
 
-use landscaper_ingest::{IngestError, IngestParams};
+use landscaper_ingest::{IngestError, IngestParams, Ingested};
+use landscaper_mark::{MarkError, MarkParams, Marked};
 use landscaper_model::Config;
+use landscaper_triangulate::{TriError, TriParams, Triangulated};
 use petgraph::graph::NodeIndex;
 
 use crate::dag::{Dag, Node, RunError};
@@ -20,6 +24,25 @@ pub struct Pipeline {
     pub dag: Dag,
     /// The ingest stage.
     pub ingest: NodeIndex,
+    /// The triangulate stage.
+    pub triangulate: NodeIndex,
+    /// The mark stage.
+    pub mark: NodeIndex,
+}
+
+impl From<TriError> for RunError {
+    fn from(e: TriError) -> RunError {
+        match e {
+            TriError::EmptyRegion | TriError::BadParams(_) => RunError::Input(format!("triangulate: {e}")),
+            _ => RunError::Internal(format!("triangulate: {e}")),
+        }
+    }
+}
+
+impl From<MarkError> for RunError {
+    fn from(e: MarkError) -> RunError {
+        RunError::Internal(format!("mark: {e}"))
+    }
 }
 
 impl From<IngestError> for RunError {
@@ -53,6 +76,36 @@ impl Pipeline {
             .with_files(files),
             &[],
         );
-        Pipeline { dag, ingest }
+        let tp = TriParams { max_error_mm: cfg.triangulation.max_error_mm, max_edge_mm: cfg.triangulation.max_edge_mm };
+        let triangulate = dag.add(
+            Node::new(
+                "triangulate",
+                landscaper_triangulate::VERSION,
+                params(&tp),
+                move |i, progress| {
+                    Ok(landscaper_triangulate::triangulate(&i.get::<Ingested>(0).terrain, &tp, progress)?)
+                },
+                |t: &Triangulated| params(&t.summary),
+            ),
+            &[ingest],
+        );
+        let class_index = |name: &String| cfg.features.iter().position(|c| &c.name == name).expect("validated") as u16;
+        let mp = MarkParams {
+            priorities: cfg.priorities.iter().map(class_index).collect(),
+            min_overlap_mm2: cfg.min_overlap_mm2,
+        };
+        let mark = dag.add(
+            Node::new(
+                "mark",
+                landscaper_mark::VERSION,
+                params(&mp),
+                move |i, progress| {
+                    Ok(landscaper_mark::mark(&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1), &mp, progress)?)
+                },
+                |m: &Marked| params(&m.summary),
+            ),
+            &[ingest, triangulate],
+        );
+        Pipeline { dag, ingest, triangulate, mark }
     }
 }

@@ -21,10 +21,7 @@ pub struct Report {
 impl Report {
     /// The table printed after a build.
     pub fn table(&self) -> String {
-        let mut s = format!(
-            "{:<12} {:<5} {:<13} {:>9}  summary\n",
-            "stage", "cache", "key", "seconds"
-        );
+        let mut s = format!("{:<12} {:<5} {:<13} {:>9}  summary\n", "stage", "cache", "key", "seconds");
         for r in &self.stages {
             let cache = match r.cache {
                 CacheState::Hit => "hit",
@@ -39,14 +36,7 @@ impl Report {
                 summary.truncate(cut);
                 summary.push_str("...");
             }
-            s.push_str(&format!(
-                "{:<12} {:<5} {:<13} {:>9.3}  {}\n",
-                r.name,
-                cache,
-                &r.key[..12],
-                r.seconds,
-                summary
-            ));
+            s.push_str(&format!("{:<12} {:<5} {:<13} {:>9.3}  {}\n", r.name, cache, &r.key[..12], r.seconds, summary));
         }
         s
     }

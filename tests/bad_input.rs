@@ -31,18 +31,8 @@ fn build_with(dem: Option<&[u8]>, osm: Option<&[u8]>) -> Option<(std::process::O
     );
     let cfg = write_config(dir.path(), "m.json", &text);
     let out_dir = dir.path().join("out");
-    let o = landscaper(&[
-        "build",
-        cfg.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-        "--no-cache",
-        "-q",
-    ]);
-    assert!(
-        !out_dir.join("report.json").exists() || o.status.success(),
-        "no report on failure"
-    );
+    let o = landscaper(&["build", cfg.to_str().unwrap(), "--out", out_dir.to_str().unwrap(), "--no-cache", "-q"]);
+    assert!(!out_dir.join("report.json").exists() || o.status.success(), "no report on failure");
     let err = stderr(&o);
     Some((o, err))
 }
@@ -53,10 +43,7 @@ fn assert_input_error(r: Option<(std::process::Output, String)>, file: &str, wor
     assert!(err.contains(file), "names {file}: {err}");
     assert!(!err.contains("panicked"), "{err}");
     for w in words {
-        assert!(
-            err.to_lowercase().contains(&w.to_lowercase()),
-            "{w:?} in {err}"
-        );
+        assert!(err.to_lowercase().contains(&w.to_lowercase()), "{w:?} in {err}");
     }
 }
 
@@ -66,21 +53,13 @@ fn truncated_tiff() {
         return;
     };
     let bytes = std::fs::read(tif).unwrap();
-    assert_input_error(
-        build_with(Some(&bytes[..bytes.len() / 2]), None),
-        "broken.tif",
-        &[],
-    );
+    assert_input_error(build_with(Some(&bytes[..bytes.len() / 2]), None), "broken.tif", &[]);
     assert_input_error(build_with(Some(&bytes[..100]), None), "broken.tif", &[]);
 }
 
 #[test]
 fn not_a_tiff() {
-    assert_input_error(
-        build_with(Some(b"this is not a tiff file at all"), None),
-        "broken.tif",
-        &[],
-    );
+    assert_input_error(build_with(Some(b"this is not a tiff file at all"), None), "broken.tif", &[]);
 }
 
 #[test]
@@ -89,20 +68,13 @@ fn truncated_pbf() {
         return;
     };
     let bytes = std::fs::read(pbf).unwrap();
-    assert_input_error(
-        build_with(None, Some(&bytes[..bytes.len() / 3])),
-        "broken.osm.pbf",
-        &[],
-    );
+    assert_input_error(build_with(None, Some(&bytes[..bytes.len() / 3])), "broken.osm.pbf", &[]);
 }
 
 #[test]
 fn garbage_pbf() {
     assert_input_error(
-        build_with(
-            None,
-            Some(&[0x00, 0x00, 0x00, 0x0d, 0xff, 0xfe, 0x01, 0x02, 0x03]),
-        ),
+        build_with(None, Some(&[0x00, 0x00, 0x00, 0x0d, 0xff, 0xfe, 0x01, 0x02, 0x03])),
         "broken.osm.pbf",
         &[],
     );
@@ -121,22 +93,8 @@ fn osm_file_without_objects_in_the_region_is_a_warning() {
     let text = text.replace(&osm.display().to_string(), &pbf.display().to_string());
     let cfg = write_config(dir.path(), "m.json", &text);
     let out_dir = dir.path().join("out");
-    let o = landscaper(&[
-        "build",
-        cfg.to_str().unwrap(),
-        "--out",
-        out_dir.to_str().unwrap(),
-        "--no-cache",
-    ]);
+    let o = landscaper(&["build", cfg.to_str().unwrap(), "--out", out_dir.to_str().unwrap(), "--no-cache"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("no OSM objects of any feature class in the region"),
-        "{}",
-        stderr(&o)
-    );
-    assert!(
-        stderr(&o).contains("north-bayreuth.osm.pbf"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("no OSM objects of any feature class in the region"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("north-bayreuth.osm.pbf"), "{}", stderr(&o));
 }

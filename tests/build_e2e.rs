@@ -7,17 +7,16 @@ fn report(out: &std::path::Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap()
 }
 
+fn states(s: &[(&str, &str)]) -> Vec<(String, String)> {
+    s.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect()
+}
+
 fn cache_states(r: &serde_json::Value) -> Vec<(String, String)> {
     r["stages"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|s| {
-            (
-                s["name"].as_str().unwrap().to_string(),
-                s["cache"].as_str().unwrap().to_string(),
-            )
-        })
+        .map(|s| (s["name"].as_str().unwrap().to_string(), s["cache"].as_str().unwrap().to_string()))
         .collect()
 }
 
@@ -51,84 +50,45 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = build(&cfg, &out, &cache, &["--debug-geojson"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let r = report(&out);
-    assert_eq!(
-        cache_states(&r),
-        vec![("ingest".to_string(), "miss".to_string())]
-    );
+    assert_eq!(cache_states(&r), states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss")]));
     let s = &r["stages"][0]["summary"];
-    assert_eq!(
-        s["crs"].as_str().unwrap(),
-        "EPSG:32631 (WGS 84 / UTM zone 31N)"
-    );
+    assert_eq!(s["crs"].as_str().unwrap(), "EPSG:32631 (WGS 84 / UTM zone 31N)");
     // 0.06° × 0.05° at 42.5° N is 4.92 × 5.56 km; in UTM 31N the box is turned by
     // the grid convergence (about 1°), so its extent is 5.02 × 5.63 km: 502 × 563 mm at 1:10000.
     let size = s["model_size_mm"].as_array().unwrap();
     assert!((size[0].as_f64().unwrap() - 502.05).abs() < 0.1, "{size:?}");
     assert!((size[1].as_f64().unwrap() - 563.41).abs() < 0.1, "{size:?}");
     let water = &s["classes"]["water"];
-    assert!(
-        water["areas"].as_u64().unwrap() >= 1,
-        "lake Engolasters: {water}"
-    );
+    assert!(water["areas"].as_u64().unwrap() >= 1, "lake Engolasters: {water}");
     assert!(s["classes"]["roads"]["sources"].as_u64().unwrap() > 20);
     assert!(s["classes"]["buildings"]["areas"].as_u64().unwrap() > 10);
     let first = std::fs::read(out.join("debug/ingest.geojson")).unwrap();
+    let first_mark = std::fs::read(out.join("debug/mark.geojson")).unwrap();
     let gj: serde_json::Value = serde_json::from_slice(&first).unwrap();
     assert!(gj["features"].as_array().unwrap().len() > 20);
 
     let o = build(&cfg, &out, &cache, &["--debug-geojson"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        cache_states(&report(&out)),
-        vec![("ingest".to_string(), "hit".to_string())]
-    );
-    assert_eq!(
-        report(&out)["stages"][0]["summary"],
-        r["stages"][0]["summary"],
-        "a hit reports the same summary"
-    );
+    assert_eq!(cache_states(&report(&out)), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit")]));
+    assert_eq!(report(&out)["stages"][0]["summary"], r["stages"][0]["summary"], "a hit reports the same summary");
     // Deterministic: a warm build writes the same bytes as the cold one, and so does an uncached one.
-    assert_eq!(
-        std::fs::read(out.join("debug/ingest.geojson")).unwrap(),
-        first
-    );
+    assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);
+    assert_eq!(std::fs::read(out.join("debug/mark.geojson")).unwrap(), first_mark);
     let o = build(&cfg, &out, &cache, &["--debug-geojson", "--no-cache"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        std::fs::read(out.join("debug/ingest.geojson")).unwrap(),
-        first
-    );
-    assert_eq!(
-        cache_states(&report(&out)),
-        vec![("ingest".to_string(), "miss".to_string())]
-    );
+    assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);
+    assert_eq!(cache_states(&report(&out)), states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss")]));
+
+    assert_eq!(std::fs::read(out.join("debug/mark.geojson")).unwrap(), first_mark);
 
     // `stages` shows the key and that it is cached; gc keeps it, clear removes it.
-    let o = landscaper(&[
-        "stages",
-        cfg.to_str().unwrap(),
-        "--cache-dir",
-        cache.to_str().unwrap(),
-    ]);
+    let o = landscaper(&["stages", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&o.stdout).to_string();
-    assert!(
-        text.contains(r["stages"][0]["key"].as_str().unwrap()) && text.contains("yes"),
-        "{text}"
-    );
-    let o = landscaper(&[
-        "cache",
-        "gc",
-        cfg.to_str().unwrap(),
-        "--cache-dir",
-        cache.to_str().unwrap(),
-    ]);
-    assert!(
-        String::from_utf8_lossy(&o.stdout).contains("removed 0 blobs"),
-        "{}",
-        String::from_utf8_lossy(&o.stdout)
-    );
+    assert!(text.contains(r["stages"][0]["key"].as_str().unwrap()) && text.contains("yes"), "{text}");
+    let o = landscaper(&["cache", "gc", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 0 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
     let o = landscaper(&["cache", "clear", "--cache-dir", cache.to_str().unwrap()]);
-    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 1 blobs"));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 3 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
 }
 
 #[test]
@@ -138,19 +98,11 @@ fn bayreuth_from_two_dem_halves() {
     }
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = build(
-        &root().join("configs/bayreuth.json"),
-        &out,
-        &dir.path().join("c"),
-        &[],
-    );
+    let o = build(&root().join("configs/bayreuth.json"), &out, &dir.path().join("c"), &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let s = &report(&out)["stages"][0]["summary"];
     assert_eq!(s["dem_files"], 2);
-    assert_eq!(
-        s["crs"].as_str().unwrap(),
-        "EPSG:32632 (WGS 84 / UTM zone 32N)"
-    );
+    assert_eq!(s["crs"].as_str().unwrap(), "EPSG:32632 (WGS 84 / UTM zone 32N)");
     let b = s["classes"]["buildings"]["areas"].as_u64().unwrap();
     assert!(b > 500, "a town with about 1,000 buildings: {b}");
     assert!(s["classes"]["forest"]["areas"].as_u64().unwrap() > 5);
@@ -166,24 +118,40 @@ fn a_region_outside_the_dem_is_an_input_error() {
     let cfg = write_config(dir.path(), "outside.json", &outside);
     let o = build(&cfg, &dir.path().join("o"), &dir.path().join("c"), &[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("lies outside the DEM"),
-        "{}",
-        stderr(&o)
-    );
-    assert!(
-        !dir.path().join("o/report.json").exists(),
-        "no output on failure"
-    );
+    assert!(stderr(&o).contains("lies outside the DEM"), "{}", stderr(&o));
+    assert!(!dir.path().join("o/report.json").exists(), "no output on failure");
 
     // Partly inside: the message says how much. andorra_srtm3.tif ends at 1.78 E.
     let partly = text.replace("[1.56, 42.50, 1.62, 42.55]", "[1.74, 42.50, 1.82, 42.55]");
     let cfg = write_config(dir.path(), "partly.json", &partly);
     let o = build(&cfg, &dir.path().join("o"), &dir.path().join("c"), &[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("% of the region is covered"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("% of the region is covered"), "{}", stderr(&o));
+}
+
+#[test]
+fn changing_one_parameter_reruns_only_the_stages_below_it() {
+    let Some(base) = andorra_config("") else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let (out, cache) = (dir.path().join("out"), dir.path().join("cache"));
+    let run = |extra: &str| {
+        let text = base.replacen("{ \"region\"", &format!("{{ {extra} \"region\""), 1);
+        let cfg = write_config(dir.path(), "m.json", &text);
+        let o = build(&cfg, &out, &cache, &[]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        cache_states(&report(&out))
+    };
+    run("");
+    assert_eq!(run(""), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit")]));
+    // mark reads the priorities; nothing above it does.
+    let prio = r#""priorities": ["water", "forest"],"#;
+    assert_eq!(run(prio), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "miss")]));
+    // triangulate reads its error bound; mark is below it.
+    let tri = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 },"#;
+    assert_eq!(run(tri), states(&[("ingest", "hit"), ("triangulate", "miss"), ("mark", "miss")]));
+    // Ingest reads the scale; everything is below it. The fit offset is read by no stage yet (design).
+    let scale = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.3,"#;
+    assert_eq!(run(scale), states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss")]));
+    let offset = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5,"#;
+    assert_eq!(run(offset), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit")]));
 }

@@ -35,12 +35,7 @@ fn counts(config: &str) -> Option<std::collections::BTreeMap<String, u64>> {
             .iter()
             .map(|(k, c)| {
                 let skipped = |why: &str| c.skipped.get(why).copied().unwrap_or(0);
-                (
-                    k.clone(),
-                    c.sources
-                        + skipped("smaller than min_area_mm2")
-                        + skipped("outside the region"),
-                )
+                (k.clone(), c.sources + skipped("smaller than min_area_mm2") + skipped("outside the region"))
             })
             .collect(),
     )
@@ -51,37 +46,19 @@ fn check(config: &str, reference: &[(&str, u64)]) {
     for (class, want) in reference {
         let got = mine[*class];
         let tolerance = (*want as f64 * 0.01).floor() as u64;
-        assert!(
-            got.abs_diff(*want) <= tolerance,
-            "{config} {class}: {got} objects, osmium {want} (±{tolerance})"
-        );
+        assert!(got.abs_diff(*want) <= tolerance, "{config} {class}: {got} objects, osmium {want} (±{tolerance})");
     }
 }
 
 #[test]
 fn andorra_region() {
-    check(
-        "andorra.json",
-        &[
-            ("buildings", 196),
-            ("water", 2),
-            ("forest", 4),
-            ("grass", 1),
-            ("residential", 1),
-        ],
-    );
+    check("andorra.json", &[("buildings", 196), ("water", 2), ("forest", 4), ("grass", 1), ("residential", 1)]);
 }
 
 #[test]
 fn bayreuth_region() {
     check(
         "bayreuth.json",
-        &[
-            ("buildings", 1439),
-            ("water", 26),
-            ("forest", 31 + 1),
-            ("grass", 119),
-            ("residential", 79),
-        ],
+        &[("buildings", 1439), ("water", 26), ("forest", 31 + 1), ("grass", 119), ("residential", 79)],
     );
 }

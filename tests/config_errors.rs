@@ -9,11 +9,7 @@ fn fails_with(text: &str, args_before: &str, expect: &[&str]) {
     let out = landscaper(&[args_before, cfg.to_str().unwrap()]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "exit code; stderr: {err}");
-    assert_eq!(
-        err.lines().filter(|l| l.starts_with("error:")).count(),
-        1,
-        "one message: {err}"
-    );
+    assert_eq!(err.lines().filter(|l| l.starts_with("error:")).count(), 1, "one message: {err}");
     for e in expect {
         assert!(err.contains(e), "stderr should contain {e:?}: {err}");
     }
@@ -21,8 +17,7 @@ fn fails_with(text: &str, args_before: &str, expect: &[&str]) {
     assert!(!err.contains("panicked"), "{err}");
 }
 
-const OK: &str =
-    r#"{ "region": { "bbox": [1.56, 42.50, 1.62, 42.55] }, "inputs": { "dem": ["a.tif"] } }"#;
+const OK: &str = r#"{ "region": { "bbox": [1.56, 42.50, 1.62, 42.55] }, "inputs": { "dem": ["a.tif"] } }"#;
 
 #[test]
 fn bad_json() {
@@ -36,35 +31,22 @@ fn bad_json() {
 #[test]
 fn wrong_type() {
     let text = OK.replace("\"inputs\"", "\"scale\": \"big\",\n \"inputs\"");
-    fails_with(
-        &text,
-        "check",
-        &[
-            "model.json:1:",
-            "scale",
-            "invalid type: string \"big\", expected f64",
-        ],
-    );
+    fails_with(&text, "check", &["model.json:1:", "scale", "invalid type: string \"big\", expected f64"]);
 }
 
 #[test]
 fn unknown_field() {
     let text = OK.replace("\"inputs\"", "\"fit_ofset_mm\": 0.3, \"inputs\"");
-    fails_with(
-        &text,
-        "check",
-        &["unknown field `fit_ofset_mm`", "fit_offset_mm"],
-    );
+    fails_with(&text, "check", &["unknown field `fit_ofset_mm`", "fit_offset_mm"]);
 }
 
 #[test]
 fn unknown_nested_field_names_its_path() {
-    let text = OK.replace("\"inputs\"", "\"printer\": { \"bed\": { \"rectangle\": [200, 250] }, \"max_hieght_mm\": 180 }, \"inputs\"");
-    fails_with(
-        &text,
-        "check",
-        &["printer", "unknown field `max_hieght_mm`", "max_height_mm"],
+    let text = OK.replace(
+        "\"inputs\"",
+        "\"printer\": { \"bed\": { \"rectangle\": [200, 250] }, \"max_hieght_mm\": 180 }, \"inputs\"",
     );
+    fails_with(&text, "check", &["printer", "unknown field `max_hieght_mm`", "max_height_mm"]);
 }
 
 #[test]
@@ -74,29 +56,19 @@ fn invalid_value() {
     let text = OK.replace("[1.56, 42.50, 1.62, 42.55]", "[1.62, 42.50, 1.56, 42.55]");
     fails_with(&text, "check", &["region.bbox", "min < max"]);
     let text = OK.replace("\"inputs\"", "\"priorities\": [\"lakes\"], \"inputs\"");
-    fails_with(
-        &text,
-        "check",
-        &["priorities[0]", "unknown class `lakes`", "water"],
-    );
+    fails_with(&text, "check", &["priorities[0]", "unknown class `lakes`", "water"]);
 }
 
 #[test]
 fn bad_tag_rule() {
-    let text = OK.replace(
-        "\"inputs\"",
-        r#""features": [{ "name": "w", "tags": ["natural="], "kind": "area" }], "inputs""#,
-    );
+    let text =
+        OK.replace("\"inputs\"", r#""features": [{ "name": "w", "tags": ["natural="], "kind": "area" }], "inputs""#);
     fails_with(&text, "check", &["features[0]", "tag rule `natural=`"]);
 }
 
 #[test]
 fn missing_input_file() {
-    fails_with(
-        OK,
-        "check",
-        &["a.tif", "cannot open the DEM input", "inputs"],
-    );
+    fails_with(OK, "check", &["a.tif", "cannot open the DEM input", "inputs"]);
     fails_with(OK, "build", &["a.tif"]);
 }
 
@@ -113,16 +85,7 @@ fn schema_is_json_schema_of_the_config() {
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let props = v["properties"].as_object().unwrap();
-    for field in [
-        "region",
-        "scale",
-        "printer",
-        "inputs",
-        "features",
-        "fit_offset_mm",
-        "segmentation",
-        "output",
-    ] {
+    for field in ["region", "scale", "printer", "inputs", "features", "fit_offset_mm", "segmentation", "output"] {
         assert!(props.contains_key(field), "{field}");
     }
     assert_eq!(v["additionalProperties"], serde_json::json!(false));

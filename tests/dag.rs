@@ -26,12 +26,7 @@ struct Setup {
 /// a(file, a_param) → b(b_param) → c(); d() → c; d is independent of a and b.
 fn dag(s: &Setup, counts: &Arc<Counts>) -> (Dag, [petgraph::graph::NodeIndex; 4]) {
     let mut dag = Dag::new();
-    let (ca, cb, cc, cd) = (
-        counts.clone(),
-        counts.clone(),
-        counts.clone(),
-        counts.clone(),
-    );
+    let (ca, cb, cc, cd) = (counts.clone(), counts.clone(), counts.clone(), counts.clone());
     let file = s.file.clone();
     let a_param = s.a_param;
     let a = dag.add(
@@ -41,8 +36,7 @@ fn dag(s: &Setup, counts: &Arc<Counts>) -> (Dag, [petgraph::graph::NodeIndex; 4]
             json!({ "a_param": s.a_param }),
             move |_, _| {
                 ca.a.fetch_add(1, Ordering::SeqCst);
-                let text =
-                    std::fs::read_to_string(&file).map_err(|e| RunError::Input(e.to_string()))?;
+                let text = std::fs::read_to_string(&file).map_err(|e| RunError::Input(e.to_string()))?;
                 Ok(format!("{text}*{a_param}"))
             },
             |o: &String| json!({ "len": o.len() }),
@@ -99,11 +93,7 @@ fn states(
     want: &[petgraph::graph::NodeIndex],
 ) -> (Vec<(String, CacheState)>, Option<String>) {
     let run = dag.run(Some(store), want, true).unwrap();
-    let recs = run
-        .records(dag)
-        .into_iter()
-        .map(|r| (r.name.to_string(), r.cache))
-        .collect();
+    let recs = run.records(dag).into_iter().map(|r| (r.name.to_string(), r.cache)).collect();
     let c = want.first().and_then(|n| run.output::<String>(*n).cloned());
     (recs, c)
 }
@@ -115,12 +105,7 @@ fn state_of(recs: &[(String, CacheState)], name: &str) -> CacheState {
 fn setup(dir: &std::path::Path) -> Setup {
     let file = dir.join("input.txt");
     std::fs::write(&file, "hello").unwrap();
-    Setup {
-        a_param: 1.0,
-        b_param: 0.4,
-        b_version: 1,
-        file,
-    }
+    Setup { a_param: 1.0, b_param: 0.4, b_version: 1, file }
 }
 
 #[test]
@@ -132,27 +117,15 @@ fn cold_then_warm_then_one_parameter() {
 
     let (mut g, [_, _, c, _]) = dag(&s, &counts);
     let (recs, out) = states(&mut g, &store, &[c]);
-    assert!(
-        recs.iter().all(|(_, st)| *st == CacheState::Miss),
-        "{recs:?}"
-    );
+    assert!(recs.iter().all(|(_, st)| *st == CacheState::Miss), "{recs:?}");
     assert_eq!(out.as_deref(), Some("hello*1+0.4|[1, 2, 3]"));
 
     // Warm: everything hits, nothing runs; c is decoded from the cache.
     let (mut g, [_, _, c, _]) = dag(&s, &counts);
     let (recs, out) = states(&mut g, &store, &[c]);
-    assert!(
-        recs.iter().all(|(_, st)| *st == CacheState::Hit),
-        "{recs:?}"
-    );
+    assert!(recs.iter().all(|(_, st)| *st == CacheState::Hit), "{recs:?}");
     assert_eq!(out.as_deref(), Some("hello*1+0.4|[1, 2, 3]"));
-    assert_eq!(
-        [
-            counts.a.load(Ordering::SeqCst),
-            counts.b.load(Ordering::SeqCst)
-        ],
-        [1, 1]
-    );
+    assert_eq!([counts.a.load(Ordering::SeqCst), counts.b.load(Ordering::SeqCst)], [1, 1]);
 
     // Changing b's parameter reruns b and c only; a is loaded, not rerun.
     s.b_param = 0.3;
@@ -181,12 +154,9 @@ fn file_contents_version_and_upstream_params_invalidate_downstream() {
     std::fs::write(&s.file, "world").unwrap();
     let (mut g, [_, _, c, _]) = dag(&s, &counts);
     let (recs, out) = states(&mut g, &store, &[c]);
-    for (name, want) in [
-        ("a", CacheState::Miss),
-        ("b", CacheState::Miss),
-        ("c", CacheState::Miss),
-        ("d", CacheState::Hit),
-    ] {
+    for (name, want) in
+        [("a", CacheState::Miss), ("b", CacheState::Miss), ("c", CacheState::Miss), ("d", CacheState::Hit)]
+    {
         assert_eq!(state_of(&recs, name), want, "{name}");
     }
     assert_eq!(out.as_deref(), Some("world*1+0.4|[1, 2, 3]"));
@@ -237,13 +207,7 @@ fn corrupt_or_truncated_blob_is_recomputed() {
     let counts = Arc::new(Counts::default());
     let (mut g, [a, _, c, _]) = dag(&s, &counts);
     states(&mut g, &store, &[c]);
-    let key_a = g
-        .resolve()
-        .unwrap()
-        .into_iter()
-        .find(|(n, _)| *n == a)
-        .unwrap()
-        .1;
+    let key_a = g.resolve().unwrap().into_iter().find(|(n, _)| *n == a).unwrap().1;
     let blob = store.root().join("a").join(format!("{}.blob", key_a.hex()));
 
     for damage in ["truncate", "flip"] {
@@ -266,13 +230,7 @@ fn corrupt_or_truncated_blob_is_recomputed() {
         assert_eq!(state_of(&recs, "a"), CacheState::Miss, "{damage}");
         assert_eq!(counts.a.load(Ordering::SeqCst), before + 1, "{damage}");
         assert_eq!(out.unwrap(), format!("hello*1+{}|[1, 2, 3]", s.b_param));
-        assert!(
-            matches!(
-                store.get("a", &key_a).unwrap(),
-                landscaper_cache::Lookup::Hit(_)
-            ),
-            "rewritten"
-        );
+        assert!(matches!(store.get("a", &key_a).unwrap(), landscaper_cache::Lookup::Hit(_)), "rewritten");
     }
 }
 
@@ -294,10 +252,7 @@ fn two_builds_share_one_cache_at_the_same_time() {
             .collect();
         hs.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    assert!(
-        outs.iter().all(|o| o == "hello*1+0.4|[1, 2, 3]"),
-        "{outs:?}"
-    );
+    assert!(outs.iter().all(|o| o == "hello*1+0.4|[1, 2, 3]"), "{outs:?}");
     let counts = Arc::new(Counts::default());
     let (mut g, [_, _, c, _]) = dag(&s, &counts);
     let (recs, _) = states(&mut g, &store, &[c]);

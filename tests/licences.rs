@@ -48,21 +48,11 @@ fn expressions() {
 fn every_dependency_has_a_permissive_licence() {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = Command::new(cargo)
-        .args([
-            "metadata",
-            "--format-version",
-            "1",
-            "--all-features",
-            "--offline",
-        ])
+        .args(["metadata", "--format-version", "1", "--all-features", "--offline"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("run cargo metadata");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let meta: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let mut bad = Vec::new();
     let packages = meta["packages"].as_array().unwrap();
@@ -73,14 +63,6 @@ fn every_dependency_has_a_permissive_licence() {
             other => bad.push(format!("{name} {}: {other:?}", p["version"])),
         }
     }
-    assert!(
-        packages.len() > 50,
-        "cargo metadata listed only {} packages",
-        packages.len()
-    );
-    assert!(
-        bad.is_empty(),
-        "dependencies with a licence we cannot ship:\n{}",
-        bad.join("\n")
-    );
+    assert!(packages.len() > 50, "cargo metadata listed only {} packages", packages.len());
+    assert!(bad.is_empty(), "dependencies with a licence we cannot ship:\n{}", bad.join("\n"));
 }

@@ -18,19 +18,15 @@ pub struct CodecError(pub String);
 
 /// Serializes a value to bytes.
 pub fn encode<T: Serialize>(value: &T) -> Result<Vec<u8>, CodecError> {
-    bincode::serde::encode_to_vec(value, bincode::config::standard())
-        .map_err(|e| CodecError(e.to_string()))
+    bincode::serde::encode_to_vec(value, bincode::config::standard()).map_err(|e| CodecError(e.to_string()))
 }
 
 /// Deserializes a value from bytes produced by [`encode`]; trailing bytes are an error.
 pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, CodecError> {
-    let (v, used) = bincode::serde::decode_from_slice(bytes, bincode::config::standard())
-        .map_err(|e| CodecError(e.to_string()))?;
+    let (v, used) =
+        bincode::serde::decode_from_slice(bytes, bincode::config::standard()).map_err(|e| CodecError(e.to_string()))?;
     if used != bytes.len() {
-        return Err(CodecError(format!(
-            "{} trailing bytes after the value",
-            bytes.len() - used
-        )));
+        return Err(CodecError(format!("{} trailing bytes after the value", bytes.len() - used)));
     }
     Ok(v)
 }

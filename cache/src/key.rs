@@ -91,14 +91,8 @@ mod tests {
 
     #[test]
     fn fields_are_delimited() {
-        let a = KeyBuilder::new("d")
-            .field("x", b"ab")
-            .field("x", b"c")
-            .finish();
-        let b = KeyBuilder::new("d")
-            .field("x", b"a")
-            .field("x", b"bc")
-            .finish();
+        let a = KeyBuilder::new("d").field("x", b"ab").field("x", b"c").finish();
+        let b = KeyBuilder::new("d").field("x", b"a").field("x", b"bc").finish();
         assert_ne!(a, b);
         assert_eq!(Key::from_hex(&a.hex()), Some(a));
         assert_eq!(Key::from_hex("zz"), None);

@@ -26,9 +26,7 @@ const HEADER_LEN: usize = 128;
 #[derive(Debug, thiserror::Error)]
 pub enum StoreError {
     /// An I/O operation on the cache directory failed.
-    #[error(
-        "cache {path}: {what}: {source}; check permissions and free space, or pass --no-cache"
-    )]
+    #[error("cache {path}: {what}: {source}; check permissions and free space, or pass --no-cache")]
     Io {
         /// The file or directory.
         path: PathBuf,
@@ -69,9 +67,7 @@ pub struct Stats {
 impl Stats {
     /// Total blobs and bytes.
     pub fn total(&self) -> (u64, u64) {
-        self.stages
-            .iter()
-            .fold((0, 0), |(n, b), s| (n + s.1, b + s.2))
+        self.stages.iter().fold((0, 0), |(n, b), s| (n + s.1, b + s.2))
     }
 }
 
@@ -84,11 +80,7 @@ pub struct Store {
 static TMP_COUNTER: AtomicU64 = AtomicU64::new(0);
 
 fn io<'a>(path: &'a Path, what: &'static str) -> impl FnOnce(std::io::Error) -> StoreError + 'a {
-    move |source| StoreError::Io {
-        path: path.to_path_buf(),
-        what,
-        source,
-    }
+    move |source| StoreError::Io { path: path.to_path_buf(), what, source }
 }
 
 impl Store {
@@ -114,13 +106,7 @@ impl Store {
     }
 
     /// Stores a blob atomically.
-    pub fn put(
-        &self,
-        stage: &str,
-        key: &Key,
-        summary: &str,
-        payload: &[u8],
-    ) -> Result<(), StoreError> {
+    pub fn put(&self, stage: &str, key: &Key, summary: &str, payload: &[u8]) -> Result<(), StoreError> {
         let dir = self.root.join(stage);
         fs::create_dir_all(&dir).map_err(io(&dir, "cannot create the stage directory"))?;
         let mut header = Vec::with_capacity(HEADER_LEN);
@@ -228,10 +214,7 @@ impl Store {
     fn list(&self) -> Result<Vec<(String, Vec<(PathBuf, Option<Key>, u64)>)>, StoreError> {
         let mut out = Vec::new();
         let rd = fs::read_dir(&self.root).map_err(io(&self.root, "cannot list the cache"))?;
-        let mut dirs: Vec<_> = rd
-            .filter_map(|e| e.ok())
-            .filter(|e| e.path().is_dir())
-            .collect();
+        let mut dirs: Vec<_> = rd.filter_map(|e| e.ok()).filter(|e| e.path().is_dir()).collect();
         dirs.sort_by_key(|e| e.file_name());
         for d in dirs {
             let stage = d.file_name().to_string_lossy().into_owned();
@@ -260,10 +243,7 @@ impl Store {
 /// Checks a blob's bytes; returns (summary, payload).
 fn check<'a>(b: &'a [u8], key: &Key, with_payload: bool) -> Result<(&'a [u8], &'a [u8]), String> {
     if b.len() < HEADER_LEN {
-        return Err(format!(
-            "truncated: {} bytes, shorter than the {HEADER_LEN}-byte header",
-            b.len()
-        ));
+        return Err(format!("truncated: {} bytes, shorter than the {HEADER_LEN}-byte header", b.len()));
     }
     if &b[0..8] != MAGIC {
         return Err("not a Landscaper cache blob (bad magic)".into());
@@ -271,11 +251,7 @@ fn check<'a>(b: &'a [u8], key: &Key, with_payload: bool) -> Result<(&'a [u8], &'
     let u32_at = |i: usize| u32::from_le_bytes(b[i..i + 4].try_into().unwrap());
     let u64_at = |i: usize| u64::from_le_bytes(b[i..i + 8].try_into().unwrap());
     if u32_at(8) != HEADER_VERSION || u32_at(12) != CODEC_VERSION {
-        return Err(format!(
-            "written by another format version ({}/{})",
-            u32_at(8),
-            u32_at(12)
-        ));
+        return Err(format!("written by another format version ({}/{})", u32_at(8), u32_at(12)));
     }
     if b[96..128] != key.0 {
         return Err("header names another key".into());
@@ -285,10 +261,7 @@ fn check<'a>(b: &'a [u8], key: &Key, with_payload: bool) -> Result<(&'a [u8], &'
     let p_end = s_end.checked_add(plen).ok_or("bad length")?;
     let need = if with_payload { p_end } else { s_end };
     if (b.len() as u64) < need || (with_payload && b.len() as u64 != p_end) {
-        return Err(format!(
-            "truncated or padded: {} bytes, the header says {p_end}",
-            b.len()
-        ));
+        return Err(format!("truncated or padded: {} bytes, the header says {p_end}", b.len()));
     }
     let summary = &b[HEADER_LEN..s_end as usize];
     if blake3::hash(summary).as_bytes() != &b[32..64] {
@@ -320,10 +293,7 @@ mod tests {
         assert!(matches!(s.get("a", &key("1")).unwrap(), Lookup::Miss));
         s.put("a", &key("1"), "{\"n\":1}", b"hello").unwrap();
         match s.get("a", &key("1")).unwrap() {
-            Lookup::Hit(b) => assert_eq!(
-                (b.summary.as_str(), b.payload.as_slice()),
-                ("{\"n\":1}", &b"hello"[..])
-            ),
+            Lookup::Hit(b) => assert_eq!((b.summary.as_str(), b.payload.as_slice()), ("{\"n\":1}", &b"hello"[..])),
             other => panic!("{other:?}"),
         }
         assert_eq!(s.summary("a", &key("1")).as_deref(), Some("{\"n\":1}"));
@@ -340,20 +310,14 @@ mod tests {
         let good = fs::read(&path).unwrap();
         for cut in 0..good.len() {
             fs::write(&path, &good[..cut]).unwrap();
-            assert!(
-                matches!(s.get("a", &k).unwrap(), Lookup::Corrupt(_)),
-                "truncated at {cut}"
-            );
+            assert!(matches!(s.get("a", &k).unwrap(), Lookup::Corrupt(_)), "truncated at {cut}");
             assert!(!path.exists(), "a corrupt blob is removed");
         }
         for i in 0..good.len() {
             let mut bad = good.clone();
             bad[i] ^= 0x40;
             fs::write(&path, &bad).unwrap();
-            assert!(
-                matches!(s.get("a", &k).unwrap(), Lookup::Corrupt(_)),
-                "flipped byte {i}"
-            );
+            assert!(matches!(s.get("a", &k).unwrap(), Lookup::Corrupt(_)), "flipped byte {i}");
         }
         let mut padded = good.clone();
         padded.push(0);
@@ -383,10 +347,7 @@ mod tests {
                 });
             }
         });
-        let names: Vec<_> = fs::read_dir(s.root().join("a"))
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
+        let names: Vec<_> = fs::read_dir(s.root().join("a")).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names.len(), 1, "no temporary files left behind: {names:?}");
     }
 
@@ -401,9 +362,7 @@ mod tests {
         let live = key("2");
         let (removed, _) = s.gc(&|stage, k| stage == "a" && *k == live).unwrap();
         assert_eq!(removed, 3);
-        assert!(
-            s.contains("a", &live) && !s.contains("a", &key("1")) && !s.contains("b", &key("1"))
-        );
+        assert!(s.contains("a", &live) && !s.contains("a", &key("1")) && !s.contains("b", &key("1")));
         assert_eq!(s.clear().unwrap().0, 1);
         assert_eq!(s.stats().unwrap().total(), (0, 0));
     }

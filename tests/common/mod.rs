@@ -17,10 +17,7 @@ pub fn shared_data(rel: &str) -> Option<PathBuf> {
         return Some(p);
     }
     if std::env::var_os("CI").is_some() {
-        panic!(
-            "missing test data {} (CI must see ../shared/data beside the checkout)",
-            p.display()
-        );
+        panic!("missing test data {} (CI must see ../shared/data beside the checkout)", p.display());
     }
     eprintln!("skipped: missing test data {}", p.display());
     None
@@ -28,11 +25,7 @@ pub fn shared_data(rel: &str) -> Option<PathBuf> {
 
 /// Runs the landscaper binary.
 pub fn landscaper(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_landscaper"))
-        .args(args)
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("run landscaper")
+    Command::new(env!("CARGO_BIN_EXE_landscaper")).args(args).env("NO_COLOR", "1").output().expect("run landscaper")
 }
 
 /// Stderr as text.

@@ -40,17 +40,12 @@ pub fn geojson(t: &Terrain) -> String {
         "geometry": { "type": "MultiPolygon", "coordinates": multipolygon(&MultiPolygon(vec![t.region.clone()]), t) },
     })];
     for f in &t.features {
-        let sources: Vec<String> = f
-            .sources
-            .iter()
-            .map(|s| format!("{}/{}", s.kind, s.id))
-            .collect();
+        let sources: Vec<String> = f.sources.iter().map(|s| format!("{}/{}", s.kind, s.id)).collect();
         features.push(json!({
             "type": "Feature",
             "properties": { "class": t.classes[f.class as usize], "sources": sources, "attrs": f.attrs },
             "geometry": { "type": "MultiPolygon", "coordinates": multipolygon(&f.area, t) },
         }));
     }
-    serde_json::to_string(&json!({ "type": "FeatureCollection", "features": features }))
-        .expect("JSON")
+    serde_json::to_string(&json!({ "type": "FeatureCollection", "features": features })).expect("JSON")
 }

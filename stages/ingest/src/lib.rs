@@ -6,14 +6,12 @@
 //! * [`proj`] is the map projection: WGS84 geographic and UTM.
 //! * [`osm`] reads OSM PBF and XML and assembles ways and multipolygon
 //!   relations into polygons with holes.
+mod classify;
 pub mod dem;
 mod geojson;
 pub mod osm;
 pub mod proj;
 mod stage;
 
-pub use geojson::geojson;
-pub use stage::{
-    run, summary, ClassSelect, ClassSummary, IngestError, IngestParams, IngestSummary, Ingested,
-    VERSION,
-};
+pub use geojson::{geojson, multipolygon as geojson_multipolygon};
+pub use stage::{run, summary, ClassSelect, ClassSummary, IngestError, IngestParams, IngestSummary, Ingested, VERSION};

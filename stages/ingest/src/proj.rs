@@ -74,18 +74,9 @@ impl Crs {
     pub fn from_epsg(code: u32) -> Result<Crs, ProjError> {
         match code {
             4326 | 4258 => Ok(Crs::Geographic),
-            32601..=32660 => Ok(Crs::Utm {
-                zone: (code - 32600) as u8,
-                north: true,
-            }),
-            32701..=32760 => Ok(Crs::Utm {
-                zone: (code - 32700) as u8,
-                north: false,
-            }),
-            25828..=25838 => Ok(Crs::Utm {
-                zone: (code - 25800) as u8,
-                north: true,
-            }),
+            32601..=32660 => Ok(Crs::Utm { zone: (code - 32600) as u8, north: true }),
+            32701..=32760 => Ok(Crs::Utm { zone: (code - 32700) as u8, north: false }),
+            25828..=25838 => Ok(Crs::Utm { zone: (code - 25800) as u8, north: true }),
             _ => Err(ProjError::Unsupported(code)),
         }
     }
@@ -94,17 +85,11 @@ impl Crs {
     /// (surrounding white space is ignored).
     pub fn parse(s: &str) -> Result<Crs, ProjError> {
         let t = s.trim();
-        let digits = if t.len() >= 5 && t[..5].eq_ignore_ascii_case("epsg:") {
-            t[5..].trim()
-        } else {
-            t
-        };
+        let digits = if t.len() >= 5 && t[..5].eq_ignore_ascii_case("epsg:") { t[5..].trim() } else { t };
         if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
             return Err(ProjError::Parse(s.to_string()));
         }
-        let code: u32 = digits
-            .parse()
-            .map_err(|_| ProjError::Parse(s.to_string()))?;
+        let code: u32 = digits.parse().map_err(|_| ProjError::Parse(s.to_string()))?;
         Crs::from_epsg(code)
     }
 
@@ -137,10 +122,7 @@ impl Crs {
         };
         let z = ((l + 180.0) / 6.0).floor() as i64 + 1;
         let zone = z.clamp(1, 60) as u8;
-        Crs::Utm {
-            zone,
-            north: lat >= 0.0,
-        }
+        Crs::Utm { zone, north: lat >= 0.0 }
     }
 
     /// `true` for [`Crs::Geographic`].
@@ -155,8 +137,7 @@ impl Crs {
             Crs::Geographic => (x, y),
             Crs::Utm { zone, north } => {
                 let fnorth = if north { 0.0 } else { UTM_FALSE_NORTHING_SOUTH };
-                let (dlon, lat) =
-                    TM.inverse((x - UTM_FALSE_EASTING) / UTM_K0, (y - fnorth) / UTM_K0);
+                let (dlon, lat) = TM.inverse((x - UTM_FALSE_EASTING) / UTM_K0, (y - fnorth) / UTM_K0);
                 (normalize_lon(central_meridian(zone) + dlon), lat)
             }
         }
@@ -181,13 +162,9 @@ impl fmt::Display for Crs {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Crs::Geographic => write!(f, "EPSG:4326 (WGS 84)"),
-            Crs::Utm { zone, north } => write!(
-                f,
-                "EPSG:{} (WGS 84 / UTM zone {}{})",
-                self.epsg(),
-                zone,
-                if north { 'N' } else { 'S' }
-            ),
+            Crs::Utm { zone, north } => {
+                write!(f, "EPSG:{} (WGS 84 / UTM zone {}{})", self.epsg(), zone, if north { 'N' } else { 'S' })
+            }
         }
     }
 }
@@ -233,22 +210,16 @@ impl TransverseMercator {
         let e2 = f * (2.0 - f);
         let a_rect = a / (1.0 + n) * (1.0 + n2 / 4.0 + n4 / 64.0 + n6 / 256.0);
         let alpha = [
-            n / 2.0 - 2.0 * n2 / 3.0 + 5.0 * n3 / 16.0 + 41.0 * n4 / 180.0 - 127.0 * n5 / 288.0
-                + 7891.0 * n6 / 37800.0,
-            13.0 * n2 / 48.0 - 3.0 * n3 / 5.0 + 557.0 * n4 / 1440.0 + 281.0 * n5 / 630.0
-                - 1983433.0 * n6 / 1935360.0,
-            61.0 * n3 / 240.0 - 103.0 * n4 / 140.0
-                + 15061.0 * n5 / 26880.0
-                + 167603.0 * n6 / 181440.0,
+            n / 2.0 - 2.0 * n2 / 3.0 + 5.0 * n3 / 16.0 + 41.0 * n4 / 180.0 - 127.0 * n5 / 288.0 + 7891.0 * n6 / 37800.0,
+            13.0 * n2 / 48.0 - 3.0 * n3 / 5.0 + 557.0 * n4 / 1440.0 + 281.0 * n5 / 630.0 - 1983433.0 * n6 / 1935360.0,
+            61.0 * n3 / 240.0 - 103.0 * n4 / 140.0 + 15061.0 * n5 / 26880.0 + 167603.0 * n6 / 181440.0,
             49561.0 * n4 / 161280.0 - 179.0 * n5 / 168.0 + 6601661.0 * n6 / 7257600.0,
             34729.0 * n5 / 80640.0 - 3418889.0 * n6 / 1995840.0,
             212378941.0 * n6 / 319334400.0,
         ];
         let beta = [
-            n / 2.0 - 2.0 * n2 / 3.0 + 37.0 * n3 / 96.0 - n4 / 360.0 - 81.0 * n5 / 512.0
-                + 96199.0 * n6 / 604800.0,
-            n2 / 48.0 + n3 / 15.0 - 437.0 * n4 / 1440.0 + 46.0 * n5 / 105.0
-                - 1118711.0 * n6 / 3870720.0,
+            n / 2.0 - 2.0 * n2 / 3.0 + 37.0 * n3 / 96.0 - n4 / 360.0 - 81.0 * n5 / 512.0 + 96199.0 * n6 / 604800.0,
+            n2 / 48.0 + n3 / 15.0 - 437.0 * n4 / 1440.0 + 46.0 * n5 / 105.0 - 1118711.0 * n6 / 3870720.0,
             17.0 * n3 / 480.0 - 37.0 * n4 / 840.0 - 209.0 * n5 / 4480.0 + 5569.0 * n6 / 90720.0,
             4397.0 * n4 / 161280.0 - 11.0 * n5 / 504.0 - 830251.0 * n6 / 7257600.0,
             4583.0 * n5 / 161280.0 - 108847.0 * n6 / 3991680.0,
@@ -262,12 +233,7 @@ impl TransverseMercator {
             e = 0.5 * (e + e2 / e);
             i += 1;
         }
-        TransverseMercator {
-            e,
-            a_rect,
-            alpha,
-            beta,
-        }
+        TransverseMercator { e, a_rect, alpha, beta }
     }
 
     /// tau' = tan(conformal latitude) from tau = tan(geodetic latitude).
@@ -359,10 +325,7 @@ mod tests {
 
     #[test]
     fn parse_forms() {
-        let z31 = Crs::Utm {
-            zone: 31,
-            north: true,
-        };
+        let z31 = Crs::Utm { zone: 31, north: true };
         assert_eq!(Crs::parse("EPSG:32631").unwrap(), z31);
         assert_eq!(Crs::parse("epsg:32631").unwrap(), z31);
         assert_eq!(Crs::parse(" 32631 ").unwrap(), z31);
@@ -370,10 +333,7 @@ mod tests {
         assert!(matches!(Crs::parse("utm31"), Err(ProjError::Parse(_))));
         assert!(matches!(Crs::parse("EPSG:"), Err(ProjError::Parse(_))));
         assert!(matches!(Crs::parse("EPSG:-1"), Err(ProjError::Parse(_))));
-        assert!(matches!(
-            Crs::parse("EPSG:99999999999999"),
-            Err(ProjError::Parse(_))
-        ));
+        assert!(matches!(Crs::parse("EPSG:99999999999999"), Err(ProjError::Parse(_))));
         assert_eq!(z31.to_string(), "EPSG:32631 (WGS 84 / UTM zone 31N)");
         assert_eq!(Crs::Geographic.to_string(), "EPSG:4326 (WGS 84)");
     }
@@ -393,10 +353,7 @@ mod tests {
 
     #[test]
     fn pole_and_meridian() {
-        let c = Crs::Utm {
-            zone: 31,
-            north: true,
-        };
+        let c = Crs::Utm { zone: 31, north: true };
         let (x, y) = c.from_lonlat(3.0, 0.0);
         assert!((x - 500_000.0).abs() < 1e-9 && y.abs() < 1e-9);
         let (x, y) = c.from_lonlat(3.0, 90.0);

@@ -3,16 +3,15 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use geo::{Area, BooleanOps, BoundingRect, Buffer, Contains, Orient};
-use geo_types::{Coord, LineString, MultiPolygon, Point, Polygon};
-use landscaper_model::{
-    Config, Feature, FeatureKind, Frame, HeightGrid, ProgressSink, SourceRef, TagRule, Terrain,
-};
+use geo::{BoundingRect, Contains, Orient};
+use geo_types::{Coord, LineString, Point, Polygon};
+use landscaper_model::{Config, FeatureKind, Frame, HeightGrid, ProgressSink, Terrain};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::classify::{classify, read_osm};
 use crate::dem::{self, Raster};
-use crate::osm::{self, ObjKind, OsmGeometry, OsmObject, ReadOptions};
+use crate::osm;
 use crate::proj::Crs;
 
 /// Bumped when ingest's output changes for the same inputs and parameters.
@@ -199,22 +198,11 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
             r
         })
         .collect::<Result<_, _>>()?;
-    let mut raster = if rasters.len() == 1 {
-        rasters.into_iter().next().unwrap()
-    } else {
-        dem::mosaic(rasters)?
-    };
+    let mut raster = if rasters.len() == 1 { rasters.into_iter().next().unwrap() } else { dem::mosaic(rasters)? };
     let dem_size = [raster.width, raster.height];
-    let names = p
-        .dem
-        .iter()
-        .map(|f| f.display().to_string())
-        .collect::<Vec<_>>()
-        .join(", ");
+    let names = p.dem.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ");
     if raster.nodata_count() == raster.data.len() {
-        return Err(IngestError::Region(format!(
-            "{names}: the DEM holds no valid elevation (every sample is nodata)"
-        )));
+        return Err(IngestError::Region(format!("{names}: the DEM holds no valid elevation (every sample is nodata)")));
     }
     progress.phase("filling voids", 1);
     let voids_filled = dem::fill_voids(&mut raster);
@@ -274,11 +262,7 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
 
     // The datum is the lowest sample of the whole grid (margin included), so
     // that no interpolated height inside the region drops below the base.
-    let datum = grid
-        .data
-        .iter()
-        .filter(|v| !v.is_nan())
-        .fold(f64::INFINITY, |m, v| m.min(*v as f64));
+    let datum = grid.data.iter().filter(|v| !v.is_nan()).fold(f64::INFINITY, |m, v| m.min(*v as f64));
     let frame = Frame {
         epsg: crs.epsg(),
         origin: [rb.min().x, rb.min().y],
@@ -293,14 +277,8 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
     let (objects, osm_counts, osm_issues) = read_osm(p, progress)?;
     progress.phase("classifying", objects.len() as u64);
     let (features, classes) = classify(p, &objects, crs, &frame, &region, progress);
-    let model_size_mm = [
-        frame.mm(rb.max().x - rb.min().x),
-        frame.mm(rb.max().y - rb.min().y),
-    ];
-    let max_z_mm = heights
-        .z
-        .iter()
-        .fold(f64::NEG_INFINITY, |m, z| m.max(*z as f64));
+    let model_size_mm = [frame.mm(rb.max().x - rb.min().x), frame.mm(rb.max().y - rb.min().y)];
+    let max_z_mm = heights.z.iter().fold(f64::NEG_INFINITY, |m, z| m.max(*z as f64));
     let summary = IngestSummary {
         dem_files: p.dem.len(),
         dem_size,
@@ -316,21 +294,14 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
         osm_issues,
         classes,
     };
-    let terrain = Terrain {
-        frame,
-        region,
-        heights,
-        classes: p.classes.iter().map(|c| c.name.clone()).collect(),
-        features,
-    };
+    let terrain =
+        Terrain { frame, region, heights, classes: p.classes.iter().map(|c| c.name.clone()).collect(), features };
     Ok(Ingested { terrain, summary })
 }
 
 fn ring_center(ring: &[[f64; 2]]) -> [f64; 2] {
     let n = ring.len() as f64;
-    let (x, y) = ring
-        .iter()
-        .fold((0.0, 0.0), |(x, y), p| (x + p[0], y + p[1]));
+    let (x, y) = ring.iter().fold((0.0, 0.0), |(x, y), p| (x + p[0], y + p[1]));
     [x / n, y / n]
 }
 
@@ -340,9 +311,7 @@ fn project_ring(ring: &[[f64; 2]], crs: Crs) -> Polygon<f64> {
     let mut pts = Vec::new();
     for (k, a) in ring.iter().enumerate() {
         let b = ring[(k + 1) % ring.len()];
-        let steps = (((b[0] - a[0]).abs().max((b[1] - a[1]).abs())) / 0.001)
-            .ceil()
-            .max(1.0) as usize;
+        let steps = (((b[0] - a[0]).abs().max((b[1] - a[1]).abs())) / 0.001).ceil().max(1.0) as usize;
         for s in 0..steps {
             let t = s as f64 / steps as f64;
             let (x, y) = crs.from_lonlat(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
@@ -377,22 +346,12 @@ fn height_grid(r: &Raster, frame: &Frame, x0: f64, y1: f64, spacing: f64) -> Hei
     for j in (0..ny).rev() {
         for i in 0..nx {
             let v = r.data[j * nx + i];
-            z.push(if v.is_nan() {
-                f32::NAN
-            } else {
-                frame.z_mm(v as f64) as f32
-            });
+            z.push(if v.is_nan() { f32::NAN } else { frame.z_mm(v as f64) as f32 });
         }
     }
     fill_margin(&mut z, nx, ny);
     let [ox, oy] = frame.to_model(x0, y1 - (ny - 1) as f64 * spacing);
-    HeightGrid {
-        origin: [ox, oy],
-        spacing: frame.mm(spacing),
-        nx,
-        ny,
-        z,
-    }
+    HeightGrid { origin: [ox, oy], spacing: frame.mm(spacing), nx, ny, z }
 }
 
 /// Fills NaN samples by repeatedly copying from valid 4-neighbours (in a
@@ -406,16 +365,11 @@ fn fill_margin(z: &mut [f32], nx: usize, ny: usize) {
                 if !snapshot[j * nx + i].is_nan() {
                     continue;
                 }
-                let mut n = [
-                    (i.wrapping_sub(1), j),
-                    (i + 1, j),
-                    (i, j.wrapping_sub(1)),
-                    (i, j + 1),
-                ]
-                .into_iter()
-                .filter(|&(a, b)| a < nx && b < ny)
-                .map(|(a, b)| snapshot[b * nx + a])
-                .filter(|v| !v.is_nan());
+                let mut n = [(i.wrapping_sub(1), j), (i + 1, j), (i, j.wrapping_sub(1)), (i, j + 1)]
+                    .into_iter()
+                    .filter(|&(a, b)| a < nx && b < ny)
+                    .map(|(a, b)| snapshot[b * nx + a])
+                    .filter(|v| !v.is_nan());
                 if let Some(v) = n.next() {
                     z[j * nx + i] = v;
                     changed = true;
@@ -426,290 +380,4 @@ fn fill_margin(z: &mut [f32], nx: usize, ny: usize) {
             break;
         }
     }
-}
-
-type OsmRead = (Vec<OsmObject>, BTreeMap<String, u64>, BTreeMap<String, u64>);
-
-fn read_osm(p: &IngestParams, progress: &dyn ProgressSink) -> Result<OsmRead, IngestError> {
-    let rules: Vec<(Vec<TagRule>, Vec<TagRule>)> = p
-        .classes
-        .iter()
-        .map(|c| (parse_rules(&c.tags), parse_rules(&c.exclude)))
-        .collect();
-    let wanted = |tags: &[(&str, &str)]| rules.iter().any(|(inc, exc)| selects(inc, exc, tags));
-    let b = ring_bbox(&p.region);
-    let opts = ReadOptions {
-        bbox: b,
-        wanted: &wanted,
-        points: false,
-    };
-    progress.phase("reading OSM", p.osm.len() as u64);
-    let mut objects: BTreeMap<osm::OsmId, OsmObject> = BTreeMap::new();
-    let mut counts = BTreeMap::new();
-    let mut issues = BTreeMap::new();
-    for f in &p.osm {
-        let (objs, stats) = osm::read_osm(f, &opts)?;
-        for (k, v) in [
-            ("nodes", stats.nodes),
-            ("ways", stats.ways),
-            ("relations", stats.relations),
-            ("kept", stats.kept),
-        ] {
-            *counts.entry(k.to_string()).or_insert(0) += v;
-        }
-        for (k, v) in stats.skipped.iter() {
-            *issues.entry(format!("skipped: {k}")).or_insert(0) += v;
-        }
-        for (k, v) in stats.repaired.iter() {
-            *issues.entry(format!("repaired: {k}")).or_insert(0) += v;
-        }
-        for o in objs {
-            objects.entry(o.id).or_insert(o);
-        }
-        progress.inc(1);
-    }
-    if objects.is_empty() && !p.osm.is_empty() {
-        let names: Vec<_> = p.osm.iter().map(|f| f.display().to_string()).collect();
-        tracing::warn!(
-            "{}: no OSM objects of any feature class in the region; the model will be bare terrain (is this the right extract?)",
-            names.join(", ")
-        );
-    }
-    Ok((objects.into_values().collect(), counts, issues))
-}
-
-fn parse_rules(rules: &[String]) -> Vec<TagRule> {
-    rules
-        .iter()
-        .filter_map(|r| TagRule::parse(r).ok())
-        .collect()
-}
-
-fn selects(inc: &[TagRule], exc: &[TagRule], tags: &[(&str, &str)]) -> bool {
-    inc.iter().any(|r| r.matches(tags.iter().copied()))
-        && !exc.iter().any(|r| r.matches(tags.iter().copied()))
-}
-
-fn ring_bbox(ring: &[[f64; 2]]) -> [f64; 4] {
-    ring.iter().fold(
-        [
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ],
-        |b, p| {
-            [
-                b[0].min(p[0]),
-                b[1].min(p[1]),
-                b[2].max(p[0]),
-                b[3].max(p[1]),
-            ]
-        },
-    )
-}
-
-fn source(o: &OsmObject) -> SourceRef {
-    let kind = match o.id.kind {
-        ObjKind::Node => "node",
-        ObjKind::Way => "way",
-        ObjKind::Relation => "relation",
-    };
-    SourceRef {
-        kind: kind.into(),
-        id: o.id.id,
-    }
-}
-
-const KEPT_ATTRS: [&str; 6] = [
-    "building",
-    "height",
-    "building:levels",
-    "roof:shape",
-    "min_height",
-    "name",
-];
-
-fn classify(
-    p: &IngestParams,
-    objects: &[OsmObject],
-    crs: Crs,
-    frame: &Frame,
-    region: &Polygon<f64>,
-    progress: &dyn ProgressSink,
-) -> (Vec<Feature>, BTreeMap<String, ClassSummary>) {
-    let rules: Vec<_> = p
-        .classes
-        .iter()
-        .map(|c| (parse_rules(&c.tags), parse_rules(&c.exclude)))
-        .collect();
-    let region_mp = MultiPolygon(vec![region.clone()]);
-    let mut summaries: BTreeMap<String, ClassSummary> = p
-        .classes
-        .iter()
-        .map(|c| (c.name.clone(), ClassSummary::default()))
-        .collect();
-    // Objects per class, in OSM id order.
-    let mut members: Vec<Vec<&OsmObject>> = vec![Vec::new(); p.classes.len()];
-    for o in objects {
-        let tags: Vec<(&str, &str)> = o
-            .tags
-            .iter()
-            .map(|(k, v)| (k.as_str(), v.as_str()))
-            .collect();
-        let mut taken = false;
-        for (ci, c) in p.classes.iter().enumerate() {
-            if (taken && !c.shared) || !selects(&rules[ci].0, &rules[ci].1, &tags) {
-                continue;
-            }
-            let fits = matches!(
-                (&o.geometry, c.kind),
-                (
-                    OsmGeometry::Area(_),
-                    FeatureKind::Area | FeatureKind::Building
-                ) | (OsmGeometry::Line(_), FeatureKind::Path)
-            );
-            if fits {
-                members[ci].push(o);
-                taken = true;
-            } else {
-                let why = match c.kind {
-                    FeatureKind::Path => "not a line",
-                    _ => "not an area",
-                };
-                *summaries
-                    .get_mut(&c.name)
-                    .unwrap()
-                    .skipped
-                    .entry(why.into())
-                    .or_insert(0) += 1;
-            }
-        }
-        progress.inc(1);
-    }
-    let to_model = |c: Coord<f64>| {
-        let (x, y) = crs.from_lonlat(c.x, c.y);
-        let [x, y] = frame.to_model(x, y);
-        Coord { x, y }
-    };
-    let results: Vec<(Vec<Feature>, ClassSummary)> = p
-        .classes
-        .par_iter()
-        .zip(members.par_iter())
-        .enumerate()
-        .map(|(ci, (c, objs))| {
-            let mut s = ClassSummary::default();
-            let mut out = Vec::new();
-            match c.kind {
-                FeatureKind::Area | FeatureKind::Building => {
-                    for o in objs {
-                        let OsmGeometry::Area(mp) = &o.geometry else {
-                            continue;
-                        };
-                        let mp = map_mp(mp, &to_model);
-                        let clipped = mp
-                            .intersection(&region_mp)
-                            .orient(geo::orient::Direction::Default);
-                        let a = clipped.unsigned_area();
-                        if clipped.0.is_empty() {
-                            *s.skipped.entry("outside the region".into()).or_insert(0) += 1;
-                            continue;
-                        }
-                        if a < c.min_area_mm2 {
-                            *s.skipped
-                                .entry("smaller than min_area_mm2".into())
-                                .or_insert(0) += 1;
-                            continue;
-                        }
-                        let attrs = KEPT_ATTRS
-                            .iter()
-                            .filter(|_| c.kind == FeatureKind::Building)
-                            .filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string())))
-                            .collect();
-                        s.areas += 1;
-                        s.sources += 1;
-                        s.area_mm2 += a;
-                        out.push(Feature {
-                            class: ci as u16,
-                            area: clipped,
-                            sources: vec![source(o)],
-                            attrs,
-                        });
-                    }
-                }
-                FeatureKind::Path => {
-                    let key = rules[ci]
-                        .0
-                        .first()
-                        .map(|r| r.key.clone())
-                        .unwrap_or_default();
-                    let mut pieces = Vec::new();
-                    let mut sources = Vec::new();
-                    for o in objs {
-                        let OsmGeometry::Line(ls) = &o.geometry else {
-                            continue;
-                        };
-                        let ls = LineString::new(ls.coords().map(|c| to_model(*c)).collect());
-                        let width_m = o
-                            .tag(&key)
-                            .and_then(|v| c.widths_m.get(v))
-                            .copied()
-                            .unwrap_or(c.width_m);
-                        let w = frame.mm(width_m).max(c.min_width_mm);
-                        let style = geo::algorithm::buffer::BufferStyle::new(w / 2.0)
-                            .line_join(geo::algorithm::buffer::LineJoin::Round(w / 8.0))
-                            .line_cap(geo::algorithm::buffer::LineCap::Round(w / 8.0));
-                        let b = ls.buffer_with_style(style);
-                        if b.0.is_empty() {
-                            *s.skipped.entry("degenerate line".into()).or_insert(0) += 1;
-                            continue;
-                        }
-                        pieces.extend(b.0);
-                        sources.push(source(o));
-                    }
-                    if !pieces.is_empty() {
-                        let union = geo::unary_union(pieces.iter());
-                        let clipped = union
-                            .intersection(&region_mp)
-                            .orient(geo::orient::Direction::Default);
-                        let a = clipped.unsigned_area();
-                        if !clipped.0.is_empty() && a > 0.0 {
-                            s.areas = clipped.0.len() as u64;
-                            s.sources = sources.len() as u64;
-                            s.area_mm2 = a;
-                            out.push(Feature {
-                                class: ci as u16,
-                                area: clipped,
-                                sources,
-                                attrs: BTreeMap::new(),
-                            });
-                        } else {
-                            *s.skipped.entry("outside the region".into()).or_insert(0) +=
-                                sources.len() as u64;
-                        }
-                    }
-                }
-            }
-            (out, s)
-        })
-        .collect();
-    let mut features = Vec::new();
-    for ((out, mut s), c) in results.into_iter().zip(&p.classes) {
-        features.extend(out);
-        let pre = summaries.remove(&c.name).unwrap_or_default();
-        for (k, v) in pre.skipped {
-            *s.skipped.entry(k).or_insert(0) += v;
-        }
-        summaries.insert(c.name.clone(), s);
-    }
-    (features, summaries)
-}
-
-fn map_mp(mp: &MultiPolygon<f64>, f: &impl Fn(Coord<f64>) -> Coord<f64>) -> MultiPolygon<f64> {
-    let ring = |ls: &LineString<f64>| LineString::new(ls.coords().map(|c| f(*c)).collect());
-    MultiPolygon(
-        mp.0.iter()
-            .map(|p| Polygon::new(ring(p.exterior()), p.interiors().iter().map(ring).collect()))
-            .collect(),
-    )
 }

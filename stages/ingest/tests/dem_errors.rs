@@ -42,10 +42,7 @@ fn write_tiff<C: ColorType>(
     [C::Inner]: TiffValue,
 {
     let file = File::create(path).unwrap();
-    let mut enc = TiffEncoder::new(file)
-        .unwrap()
-        .with_compression(compression)
-        .with_predictor(predictor);
+    let mut enc = TiffEncoder::new(file).unwrap().with_compression(compression).with_predictor(predictor);
     let mut img = enc.new_image::<C>(w, h).unwrap();
     if let Some(r) = rows_per_strip {
         img.rows_per_strip(r).unwrap();
@@ -55,10 +52,8 @@ fn write_tiff<C: ColorType>(
         Geo::None => {}
         Geo::ScaleTie(keys, (sx, sy), (x, y)) => {
             d.write_tag(Tag::GeoKeyDirectoryTag, keys).unwrap();
-            d.write_tag(Tag::ModelPixelScaleTag, &[sx, sy, 0.0][..])
-                .unwrap();
-            d.write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, x, y, 0.0][..])
-                .unwrap();
+            d.write_tag(Tag::ModelPixelScaleTag, &[sx, sy, 0.0][..]).unwrap();
+            d.write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, x, y, 0.0][..]).unwrap();
         }
         Geo::Matrix(keys, m) => {
             d.write_tag(Tag::GeoKeyDirectoryTag, keys).unwrap();
@@ -104,10 +99,7 @@ fn no_geotags_is_no_georeference() {
     let e = read_dem(&p).unwrap_err();
     assert!(matches!(e, DemError::NoGeoreference { .. }), "{e:?}");
     let msg = e.to_string();
-    assert!(
-        msg.contains("plain.tif") && msg.contains("gdal_translate"),
-        "{msg}"
-    );
+    assert!(msg.contains("plain.tif") && msg.contains("gdal_translate"), "{msg}");
 }
 
 #[test]
@@ -154,30 +146,20 @@ fn every_sample_type_and_compression() {
     for (cname, comp, pred) in cases {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join(format!("{cname}.tif"));
-        let hp = if matches!(comp, Compression::Uncompressed) {
-            Predictor::None
-        } else {
-            Predictor::Horizontal
-        };
+        let hp = if matches!(comp, Compression::Uncompressed) { Predictor::None } else { Predictor::Horizontal };
         let ramp = |i: usize| (i as f64 * 13.0) % 1000.0;
 
         let v: Vec<u16> = (0..n).map(|i| ramp(i) as u16 + 100).collect();
         write_tiff::<colortype::Gray16>(&p, w, h, &v, comp, hp, Some(4), GEO, None);
         let r = read_dem(&p).unwrap();
         check_geo(&r);
-        assert!(
-            r.data.iter().zip(&v).all(|(a, &b)| *a == b as f32),
-            "u16 {cname}"
-        );
+        assert!(r.data.iter().zip(&v).all(|(a, &b)| *a == b as f32), "u16 {cname}");
 
         let v: Vec<i32> = (0..n).map(|i| ramp(i) as i32 - 400).collect();
         write_tiff::<colortype::GrayI32>(&p, w, h, &v, comp, hp, None, GEO, Some("-400"));
         let r = read_dem(&p).unwrap();
         assert!(r.data[0].is_nan(), "i32 nodata {cname}");
-        assert!(
-            r.data.iter().zip(&v).skip(1).all(|(a, &b)| *a == b as f32),
-            "i32 {cname}"
-        );
+        assert!(r.data.iter().zip(&v).skip(1).all(|(a, &b)| *a == b as f32), "i32 {cname}");
 
         let v: Vec<f32> = (0..n).map(|i| ramp(i) as f32 * 0.37 - 5.5).collect();
         write_tiff::<colortype::Gray32Float>(&p, w, h, &v, comp, pred, Some(2), GEO, Some("-9999"));
@@ -187,29 +169,18 @@ fn every_sample_type_and_compression() {
         let v: Vec<f64> = (0..n).map(|i| ramp(i) * 0.125 + 0.5).collect();
         write_tiff::<colortype::Gray64Float>(&p, w, h, &v, comp, pred, None, GEO, None);
         let r = read_dem(&p).unwrap();
-        assert!(
-            r.data.iter().zip(&v).all(|(a, &b)| *a == b as f32),
-            "f64 {cname}"
-        );
+        assert!(r.data.iter().zip(&v).all(|(a, &b)| *a == b as f32), "f64 {cname}");
 
         let v: Vec<u8> = (0..n).map(|i| (i * 7 % 251) as u8).collect();
         write_tiff::<colortype::Gray8>(&p, w, h, &v, comp, hp, None, GEO, None);
         let r = read_dem(&p).unwrap();
-        assert!(
-            r.data.iter().zip(&v).all(|(a, &b)| *a == b as f32),
-            "u8 {cname}"
-        );
+        assert!(r.data.iter().zip(&v).all(|(a, &b)| *a == b as f32), "u8 {cname}");
 
         // Three bands, chunky: band 1 is taken.
-        let v: Vec<u16> = (0..3 * n)
-            .map(|i| if i % 3 == 0 { (i / 3) as u16 } else { 9999 })
-            .collect();
+        let v: Vec<u16> = (0..3 * n).map(|i| if i % 3 == 0 { (i / 3) as u16 } else { 9999 }).collect();
         write_tiff::<colortype::RGB16>(&p, w, h, &v, comp, hp, Some(5), GEO, None);
         let r = read_dem(&p).unwrap();
-        assert!(
-            r.data.iter().enumerate().all(|(i, a)| *a == i as f32),
-            "rgb16 {cname}"
-        );
+        assert!(r.data.iter().enumerate().all(|(i, a)| *a == i as f32), "rgb16 {cname}");
     }
 }
 
@@ -229,26 +200,14 @@ fn utm_pixel_is_point_and_model_transformation() {
         None,
     );
     let r = read_dem(&p).unwrap();
-    assert_eq!(
-        r.crs,
-        Crs::Utm {
-            zone: 33,
-            north: false
-        }
-    );
+    assert_eq!(r.crs, Crs::Utm { zone: 33, north: false });
     // PixelIsPoint: the tiepoint is the centre of pixel (0, 0).
-    assert_eq!(
-        (r.transform.origin_x, r.transform.origin_y),
-        (500000.0, 7000000.0)
-    );
+    assert_eq!((r.transform.origin_x, r.transform.origin_y), (500000.0, 7000000.0));
     assert_eq!(r.bounds(), [500000.0, 6999940.0, 500090.0, 7000000.0]);
     assert_eq!(r.sample_bilinear(500015.0, 6999985.0), Some(2.5));
 
     // The same grid as a ModelTransformation, PixelIsArea: corner at (-15, +15).
-    let m = [
-        30.0, 0.0, 0.0, 499985.0, 0.0, -30.0, 0.0, 7000015.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        1.0,
-    ];
+    let m = [30.0, 0.0, 0.0, 499985.0, 0.0, -30.0, 0.0, 7000015.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
     let keys: &[u16] = &[1, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 32733];
     write_tiff::<colortype::Gray32Float>(
         &p,
@@ -279,10 +238,7 @@ fn utm_pixel_is_point_and_model_transformation() {
         None,
     );
     let e = read_dem(&p).unwrap_err();
-    assert!(
-        matches!(e, DemError::UnsupportedGeoreference { .. }),
-        "{e:?}"
-    );
+    assert!(matches!(e, DemError::UnsupportedGeoreference { .. }), "{e:?}");
     assert!(e.to_string().contains("rotated"), "{e}");
 }
 
@@ -305,24 +261,11 @@ fn crs_variants() {
         read_dem(&p)
     };
     // ETRS89 / UTM 32N is read as WGS 84 / UTM 32N.
-    assert_eq!(
-        write(&[1, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 25832])
-            .unwrap()
-            .crs,
-        Crs::Utm {
-            zone: 32,
-            north: true
-        }
-    );
+    assert_eq!(write(&[1, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 25832]).unwrap().crs, Crs::Utm { zone: 32, north: true });
     // User-defined projected CRS with ProjectionGeoKey = UTM zone 31N on WGS 84.
     assert_eq!(
-        write(&[1, 1, 0, 4, 1024, 0, 1, 1, 2048, 0, 1, 4326, 3072, 0, 1, 32767, 3074, 0, 1, 16031])
-            .unwrap()
-            .crs,
-        Crs::Utm {
-            zone: 31,
-            north: true
-        }
+        write(&[1, 1, 0, 4, 1024, 0, 1, 1, 2048, 0, 1, 4326, 3072, 0, 1, 32767, 3074, 0, 1, 16031]).unwrap().crs,
+        Crs::Utm { zone: 31, north: true }
     );
     for keys in [
         &[1u16, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 3857][..],
@@ -332,32 +275,20 @@ fn crs_variants() {
     ] {
         let e = write(keys).unwrap_err();
         assert!(matches!(e, DemError::UnsupportedCrs { .. }), "{e:?}");
-        assert!(
-            e.to_string().contains("crs.tif") && e.to_string().contains("gdalwarp"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("crs.tif") && e.to_string().contains("gdalwarp"), "{e}");
     }
-    assert!(write(&[1, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 3857])
-        .unwrap_err()
-        .to_string()
-        .contains("3857"));
+    assert!(write(&[1, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 3857]).unwrap_err().to_string().contains("3857"));
 }
 
 #[test]
 fn other_errors() {
     let dir = tempfile::tempdir().unwrap();
     let e = read_dem(&dir.path().join("missing.tif")).unwrap_err();
-    assert!(
-        matches!(e, DemError::Io { .. }) && e.to_string().contains("missing.tif"),
-        "{e:?}"
-    );
+    assert!(matches!(e, DemError::Io { .. }) && e.to_string().contains("missing.tif"), "{e:?}");
 
     let p = dir.path().join("text.tif");
     std::fs::write(&p, b"this is not a tiff file at all").unwrap();
-    assert!(matches!(
-        read_dem(&p).unwrap_err(),
-        DemError::NotTiff { .. }
-    ));
+    assert!(matches!(read_dem(&p).unwrap_err(), DemError::NotTiff { .. }));
 
     let p = dir.path().join("dem.asc");
     std::fs::write(&p, b"ncols 2\n").unwrap();
@@ -365,25 +296,16 @@ fn other_errors() {
     {
         let e = read_dem(&p).unwrap_err();
         assert!(matches!(e, DemError::UnsupportedFormat { .. }), "{e:?}");
-        assert!(
-            e.to_string().contains("--features gdal") && e.to_string().contains("GeoTIFF"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("--features gdal") && e.to_string().contains("GeoTIFF"), "{e}");
     }
 
     let p = dir.path().join("N42E001.hgt");
     std::fs::write(&p, vec![0u8; 1000]).unwrap();
     let e = read_dem(&p).unwrap_err();
-    assert!(
-        matches!(e, DemError::InvalidHgt { .. }) && e.to_string().contains("1000 bytes"),
-        "{e}"
-    );
+    assert!(matches!(e, DemError::InvalidHgt { .. }) && e.to_string().contains("1000 bytes"), "{e}");
     let p = dir.path().join("tile.hgt");
     std::fs::write(&p, vec![0u8; 2 * 1201 * 1201]).unwrap();
-    assert!(matches!(
-        read_dem(&p).unwrap_err(),
-        DemError::InvalidHgt { .. }
-    ));
+    assert!(matches!(read_dem(&p).unwrap_err(), DemError::InvalidHgt { .. }));
     // A valid name and size: an all-zero southern-hemisphere tile.
     let p = dir.path().join("S34W071.hgt");
     std::fs::write(&p, vec![0u8; 2 * 1201 * 1201]).unwrap();

@@ -55,10 +55,7 @@ fn run_case(dir: &Path, file_name: &str, name: &str, bytes: &[u8]) -> &'static s
     let before = PANICS.load(Ordering::SeqCst);
     let result = catch_unwind(AssertUnwindSafe(|| read_dem(&path)));
     let after = PANICS.load(Ordering::SeqCst);
-    assert!(
-        result.is_ok() && after == before,
-        "read_dem panicked on {name}"
-    );
+    assert!(result.is_ok() && after == before, "read_dem panicked on {name}");
     match result.unwrap() {
         Ok(r) => {
             assert_eq!(r.data.len(), r.width * r.height, "{name}");
@@ -99,19 +96,13 @@ fn fuzz_file(rel: &str, seed: u64) {
     }
     for len in lengths {
         let name = format!("{rel} truncated to {len} bytes");
-        *outcomes
-            .entry(run_case(dir.path(), &file_name, &name, &orig[..len]))
-            .or_default() += 1;
+        *outcomes.entry(run_case(dir.path(), &file_name, &name, &orig[..len])).or_default() += 1;
     }
     // 200 corruptions of 1-4 bytes; even cases hit the first 2 KiB (header,
     // IFD and tag values), odd cases anywhere.
     for case in 0..200 {
         let mut b = orig.clone();
-        let span = if case % 2 == 0 {
-            b.len().min(2048)
-        } else {
-            b.len()
-        };
+        let span = if case % 2 == 0 { b.len().min(2048) } else { b.len() };
         let mut what = Vec::new();
         for _ in 0..1 + rng.below(4) {
             let pos = rng.below(span);
@@ -120,9 +111,7 @@ fn fuzz_file(rel: &str, seed: u64) {
             what.push(format!("{pos}^{x:#04x}"));
         }
         let name = format!("{rel} corruption #{case} ({})", what.join(", "));
-        *outcomes
-            .entry(run_case(dir.path(), &file_name, &name, &b))
-            .or_default() += 1;
+        *outcomes.entry(run_case(dir.path(), &file_name, &name, &b)).or_default() += 1;
     }
     eprintln!("{rel}: {outcomes:?} in {:.1} s", t.elapsed().as_secs_f64());
 }

@@ -19,28 +19,13 @@ fn gdal_and_pure_rust_readers_agree() {
         let Some(p) = data_file(rel) else { continue };
         let a = read_dem(&p).unwrap();
         let b = read_dem_gdal(&p).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(
-            (a.width, a.height, a.crs),
-            (b.width, b.height, b.crs),
-            "{rel}"
-        );
+        assert_eq!((a.width, a.height, a.crs), (b.width, b.height, b.crs), "{rel}");
         let (s, t) = (a.transform, b.transform);
-        for (x, y) in [
-            (s.origin_x, t.origin_x),
-            (s.origin_y, t.origin_y),
-            (s.dx, t.dx),
-            (s.dy, t.dy),
-        ] {
-            assert!(
-                (x - y).abs() <= 1e-9 * x.abs().max(1.0),
-                "{rel}: {s:?} vs {t:?}"
-            );
+        for (x, y) in [(s.origin_x, t.origin_x), (s.origin_y, t.origin_y), (s.dx, t.dx), (s.dy, t.dy)] {
+            assert!((x - y).abs() <= 1e-9 * x.abs().max(1.0), "{rel}: {s:?} vs {t:?}");
         }
         assert!(
-            a.data
-                .iter()
-                .zip(&b.data)
-                .all(|(x, y)| x == y || (x.is_nan() && y.is_nan())),
+            a.data.iter().zip(&b.data).all(|(x, y)| x == y || (x.is_nan() && y.is_nan())),
             "{rel}: pixel values differ"
         );
     }
@@ -55,11 +40,7 @@ fn other_formats_go_through_gdal() {
     let a = read_dem(&p).unwrap();
     let b = read_dem_gdal(&p).unwrap();
     assert_eq!((a.width, a.height), (b.width, b.height));
-    assert!(a
-        .data
-        .iter()
-        .zip(&b.data)
-        .all(|(x, y)| x == y || (x.is_nan() && y.is_nan())));
+    assert!(a.data.iter().zip(&b.data).all(|(x, y)| x == y || (x.is_nan() && y.is_nan())));
     assert!((a.transform.origin_x - b.transform.origin_x).abs() < 1e-9);
     assert!((a.transform.origin_y - b.transform.origin_y).abs() < 1e-9);
 }

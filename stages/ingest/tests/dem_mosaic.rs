@@ -10,11 +10,7 @@ use landscaper_ingest::dem::{mosaic, read_dem, DemError, GeoTransform, Raster};
 use landscaper_ingest::proj::Crs;
 
 fn same_pixels(a: &Raster, b: &Raster) -> bool {
-    a.data.len() == b.data.len()
-        && a.data
-            .iter()
-            .zip(&b.data)
-            .all(|(x, y)| x == y || (x.is_nan() && y.is_nan()))
+    a.data.len() == b.data.len() && a.data.iter().zip(&b.data).all(|(x, y)| x == y || (x.is_nan() && y.is_nan()))
 }
 
 #[test]
@@ -34,18 +30,10 @@ fn bayreuth_halves_equal_the_whole() {
         assert_eq!((m.width, m.height), (whole.width, whole.height));
         assert_eq!(m.crs, whole.crs);
         let (a, b) = (m.transform, whole.transform);
-        for (p, q) in [
-            (a.origin_x, b.origin_x),
-            (a.origin_y, b.origin_y),
-            (a.dx, b.dx),
-            (a.dy, b.dy),
-        ] {
+        for (p, q) in [(a.origin_x, b.origin_x), (a.origin_y, b.origin_y), (a.dx, b.dx), (a.dy, b.dy)] {
             assert!((p - q).abs() < 1e-12, "{a:?} vs {b:?}");
         }
-        assert!(
-            same_pixels(&m, &whole),
-            "mosaic differs from bayreuth_srtm3.tif"
-        );
+        assert!(same_pixels(&m, &whole), "mosaic differs from bayreuth_srtm3.tif");
     }
 }
 
@@ -54,16 +42,8 @@ fn raster(name: &str, w: usize, h: usize, ox: f64, oy: f64, d: f64, fill: f32) -
         width: w,
         height: h,
         data: vec![fill; w * h],
-        transform: GeoTransform {
-            origin_x: ox,
-            origin_y: oy,
-            dx: d,
-            dy: -d,
-        },
-        crs: Crs::Utm {
-            zone: 32,
-            north: true,
-        },
+        transform: GeoTransform { origin_x: ox, origin_y: oy, dx: d, dy: -d },
+        crs: Crs::Utm { zone: 32, north: true },
         source: PathBuf::from(name),
     }
 }
@@ -89,29 +69,16 @@ fn mismatches_are_errors_naming_both_files() {
         Err(e @ DemError::MosaicMismatch { .. }) => e.to_string(),
         other => panic!("expected MosaicMismatch, got {other:?}"),
     };
-    let spacing = msg(mosaic(vec![
-        a.clone(),
-        raster("b.tif", 2, 2, 5.0, 10.0, 2.0, 1.0),
-    ]));
-    assert!(
-        spacing.contains("a.tif") && spacing.contains("b.tif") && spacing.contains("spacing"),
-        "{spacing}"
-    );
-    let offset = msg(mosaic(vec![
-        a.clone(),
-        raster("c.tif", 2, 2, 0.5, 10.0, 1.0, 1.0),
-    ]));
+    let spacing = msg(mosaic(vec![a.clone(), raster("b.tif", 2, 2, 5.0, 10.0, 2.0, 1.0)]));
+    assert!(spacing.contains("a.tif") && spacing.contains("b.tif") && spacing.contains("spacing"), "{spacing}");
+    let offset = msg(mosaic(vec![a.clone(), raster("c.tif", 2, 2, 0.5, 10.0, 1.0, 1.0)]));
     assert!(offset.contains("fraction of a pixel"), "{offset}");
     let mut g = raster("d.tif", 2, 2, 0.0, 10.0, 1.0, 1.0);
     g.crs = Crs::Geographic;
     let crs = msg(mosaic(vec![a.clone(), g]));
     assert!(crs.contains("CRS"), "{crs}");
     // Within the 1e-9 relative spacing tolerance: accepted.
-    assert!(mosaic(vec![
-        a.clone(),
-        raster("e.tif", 2, 2, 2.0, 10.0, 1.0 + 1e-12, 1.0)
-    ])
-    .is_ok());
+    assert!(mosaic(vec![a.clone(), raster("e.tif", 2, 2, 2.0, 10.0, 1.0 + 1e-12, 1.0)]).is_ok());
     assert!(matches!(mosaic(vec![]), Err(DemError::EmptyMosaic)));
     let one = mosaic(vec![a.clone()]).unwrap();
     assert_eq!(one.data, a.data);

@@ -42,12 +42,7 @@ const ANDORRA: Refs = Refs {
         (12, 0, -32768.0),
         (123, 234, 1151.0),
     ],
-    geo: &[
-        (1.5, 42.5, 1095.0),
-        (1.6, 42.55, 1963.0),
-        (1.75, 42.45, 2081.0),
-        (1.45, 42.63, 1850.0),
-    ],
+    geo: &[(1.5, 42.5, 1095.0), (1.6, 42.55, 1963.0), (1.75, 42.45, 2081.0), (1.45, 42.63, 1850.0)],
     wgs84: &[],
 };
 
@@ -84,10 +79,7 @@ const ANDORRA_UTM: Refs = Refs {
         (300, 20, 2185.228515625),
         (10, 280, 1352.52819824219),
     ],
-    geo: &[
-        (380000.0, 4710000.0, 1631.12023925781),
-        (395123.0, 4700321.0, 2586.40478515625),
-    ],
+    geo: &[(380000.0, 4710000.0, 1631.12023925781), (395123.0, 4700321.0, 2586.40478515625)],
     wgs84: &[
         (1.5, 42.5, 93, 193, 1057.08447265625),
         (1.7, 42.6, 277, 72, 1994.36120605469),
@@ -133,12 +125,7 @@ const BAYREUTH: Refs = Refs {
 /// `gdallocationinfo -valonly -geoloc bayreuth/bayreuth_north_srtm3.tif <x> <y>`.
 const BAYREUTH_NORTH: Refs = Refs {
     file: "bayreuth/bayreuth_north_srtm3.tif",
-    pixels: &[
-        (0, 0, 293.0),
-        (347, 119, 435.0),
-        (10, 119, 490.0),
-        (200, 60, 427.0),
-    ],
+    pixels: &[(0, 0, 293.0), (347, 119, 435.0), (10, 119, 490.0), (200, 60, 427.0)],
     geo: &[(11.45, 50.05, 299.0)],
     wgs84: &[],
 };
@@ -147,12 +134,7 @@ const BAYREUTH_NORTH: Refs = Refs {
 /// `gdallocationinfo -valonly -geoloc bayreuth/bayreuth_south_srtm3.tif <x> <y>`.
 const BAYREUTH_SOUTH: Refs = Refs {
     file: "bayreuth/bayreuth_south_srtm3.tif",
-    pixels: &[
-        (0, 0, 556.0),
-        (347, 143, 411.0),
-        (10, 0, 503.0),
-        (200, 60, 361.0),
-    ],
+    pixels: &[(0, 0, 556.0), (347, 143, 411.0), (10, 0, 503.0), (200, 60, 361.0)],
     geo: &[(11.58, 49.94, 349.0)],
     wgs84: &[],
 };
@@ -174,11 +156,7 @@ const JDF: Refs = Refs {
         (255, 2047, 0.0),
         (256, 2048, 0.0),
     ],
-    geo: &[
-        (-124.6, 48.2, 259.0),
-        (-124.0, 48.05, 457.0),
-        (-124.25, 48.3, 0.0),
-    ],
+    geo: &[(-124.6, 48.2, 259.0), (-124.0, 48.05, 457.0), (-124.25, 48.3, 0.0)],
     wgs84: &[],
 };
 
@@ -230,46 +208,23 @@ fn check(refs: &Refs, tol: f64) -> Option<Raster> {
     let path = data_file(refs.file)?;
     let t = Instant::now();
     let r = read_dem(&path).unwrap_or_else(|e| panic!("{e}"));
-    eprintln!(
-        "read {} ({}x{}) in {:.1} ms",
-        refs.file,
-        r.width,
-        r.height,
-        t.elapsed().as_secs_f64() * 1e3
-    );
+    eprintln!("read {} ({}x{}) in {:.1} ms", refs.file, r.width, r.height, t.elapsed().as_secs_f64() * 1e3);
     assert_eq!(r.data.len(), r.width * r.height);
     for &(c, row, v) in refs.pixels {
         let got = r.get(c, row);
-        assert!(
-            same(got, v, tol),
-            "{}: pixel ({c}, {row}) = {got}, GDAL says {v}",
-            refs.file
-        );
+        assert!(same(got, v, tol), "{}: pixel ({c}, {row}) = {got}, GDAL says {v}", refs.file);
     }
     for &(x, y, v) in refs.geo {
         let (c, row) = pixel_of(&r, x, y);
         let got = r.get(c, row);
-        assert!(
-            same(got, v, tol),
-            "{}: at ({x}, {y}) -> pixel ({c}, {row}) = {got}, GDAL says {v}",
-            refs.file
-        );
+        assert!(same(got, v, tol), "{}: at ({x}, {y}) -> pixel ({c}, {row}) = {got}, GDAL says {v}", refs.file);
     }
     for &(lon, lat, gc, grow, v) in refs.wgs84 {
         let (x, y) = r.crs.from_lonlat(lon, lat);
         let (c, row) = pixel_of(&r, x, y);
-        assert_eq!(
-            (c, row),
-            (gc, grow),
-            "{}: pixel of lon/lat ({lon}, {lat})",
-            refs.file
-        );
+        assert_eq!((c, row), (gc, grow), "{}: pixel of lon/lat ({lon}, {lat})", refs.file);
         let got = r.get(c, row);
-        assert!(
-            same(got, v, tol),
-            "{}: at lon/lat ({lon}, {lat}) = {got}, GDAL says {v}",
-            refs.file
-        );
+        assert!(same(got, v, tol), "{}: at lon/lat ({lon}, {lat}) = {got}, GDAL says {v}", refs.file);
     }
     Some(r)
 }
@@ -278,22 +233,10 @@ fn check(refs: &Refs, tol: f64) -> Option<Raster> {
 /// `gdalinfo FILE` ("Origin = ", "Pixel Size = "), against our pixel-centre transform.
 fn check_transform(r: &Raster, gdal_origin: (f64, f64), gdal_pixel: (f64, f64)) {
     let t = r.transform;
-    assert!(
-        (t.dx - gdal_pixel.0).abs() < 1e-12 * gdal_pixel.0.abs().max(1.0),
-        "{t:?}"
-    );
-    assert!(
-        (t.dy - gdal_pixel.1).abs() < 1e-12 * gdal_pixel.1.abs().max(1.0),
-        "{t:?}"
-    );
-    assert!(
-        (t.origin_x - 0.5 * t.dx - gdal_origin.0).abs() < 1e-9 * gdal_origin.0.abs().max(1.0),
-        "{t:?}"
-    );
-    assert!(
-        (t.origin_y - 0.5 * t.dy - gdal_origin.1).abs() < 1e-9 * gdal_origin.1.abs().max(1.0),
-        "{t:?}"
-    );
+    assert!((t.dx - gdal_pixel.0).abs() < 1e-12 * gdal_pixel.0.abs().max(1.0), "{t:?}");
+    assert!((t.dy - gdal_pixel.1).abs() < 1e-12 * gdal_pixel.1.abs().max(1.0), "{t:?}");
+    assert!((t.origin_x - 0.5 * t.dx - gdal_origin.0).abs() < 1e-9 * gdal_origin.0.abs().max(1.0), "{t:?}");
+    assert!((t.origin_y - 0.5 * t.dy - gdal_origin.1).abs() < 1e-9 * gdal_origin.1.abs().max(1.0), "{t:?}");
 }
 
 const SRTM3: f64 = 1.0 / 1200.0;
@@ -329,19 +272,9 @@ fn andorra_utm_float32_tiled_predictor3() {
         return;
     };
     assert_eq!((r.width, r.height), (370, 290));
-    assert_eq!(
-        r.crs,
-        Crs::Utm {
-            zone: 31,
-            north: true
-        }
-    );
+    assert_eq!(r.crs, Crs::Utm { zone: 31, north: true });
     // gdalinfo: Origin = (368365.157711943669710,4723757.461123290471733), Pixel Size = (90,-90)
-    check_transform(
-        &r,
-        (368365.157711943669710, 4723757.461123290471733),
-        (90.0, -90.0),
-    );
+    check_transform(&r, (368365.157711943669710, 4723757.461123290471733), (90.0, -90.0));
     assert_eq!(native_spacing_m(&r), 90.0);
     // Nodata (-9999) only around the rotated edge.
     let n = r.nodata_count();
@@ -362,12 +295,9 @@ fn hgt_tile() {
 
 #[test]
 fn andorra_variants_agree() {
-    let (Some(a), Some(b), Some(h), Some(u)) = (
-        data_file(ANDORRA.file),
-        data_file(ANDORRA_LZW.file),
-        data_file(HGT.file),
-        data_file(ANDORRA_UTM.file),
-    ) else {
+    let (Some(a), Some(b), Some(h), Some(u)) =
+        (data_file(ANDORRA.file), data_file(ANDORRA_LZW.file), data_file(HGT.file), data_file(ANDORRA_UTM.file))
+    else {
         return;
     };
     let a = read_dem(&a).unwrap();
@@ -375,26 +305,14 @@ fn andorra_variants_agree() {
     let h = read_dem(&h).unwrap();
     let u = read_dem(&u).unwrap();
     assert_eq!(a.transform, b.transform);
-    assert!(a
-        .data
-        .iter()
-        .zip(&b.data)
-        .all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert!(a.data.iter().zip(&b.data).all(|(x, y)| x.to_bits() == y.to_bits()));
     // The crop starts at hgt pixel (480, 408): (1.4 - 1) * 1200, (43 - 42.66) * 1200.
-    let (c0, r0) = h
-        .transform
-        .to_pixel(a.transform.origin_x, a.transform.origin_y);
-    assert!(
-        (c0 - 480.0).abs() < 1e-6 && (r0 - 408.0).abs() < 1e-6,
-        "{c0} {r0}"
-    );
+    let (c0, r0) = h.transform.to_pixel(a.transform.origin_x, a.transform.origin_y);
+    assert!((c0 - 480.0).abs() < 1e-6 && (r0 - 408.0).abs() < 1e-6, "{c0} {r0}");
     for row in 0..a.height {
         for c in 0..a.width {
             let (x, y) = (a.get(c, row), h.get(c + 480, row + 408));
-            assert!(
-                x == y || (x.is_nan() && y.is_nan()),
-                "({c}, {row}): {x} vs {y}"
-            );
+            assert!(x == y || (x.is_nan() && y.is_nan()), "({c}, {row}): {x} vs {y}");
         }
     }
     // The UTM raster is a warp of the same data: bilinear samples of the
@@ -418,14 +336,9 @@ fn andorra_variants_agree() {
         }
     }
     let mean = sum / n as f64;
-    eprintln!(
-        "UTM raster vs bilinear geographic: {n} pixels, mean |diff| {mean:.2} m, max {worst:.1} m"
-    );
+    eprintln!("UTM raster vs bilinear geographic: {n} pixels, mean |diff| {mean:.2} m, max {worst:.1} m");
     assert!(n > 90_000, "{n}");
-    assert!(
-        mean < 3.0,
-        "mean difference {mean} m: georeferencing is off"
-    );
+    assert!(mean < 3.0, "mean difference {mean} m: georeferencing is off");
 }
 
 #[test]
@@ -434,30 +347,18 @@ fn bayreuth_files() {
         return;
     };
     // gdalinfo: Origin = (11.389583333333334,50.100416666666668) (AREA_OR_POINT=Area)
-    check_transform(
-        &r,
-        (11.389583333333334, 50.100416666666668),
-        (SRTM3, -SRTM3),
-    );
+    check_transform(&r, (11.389583333333334, 50.100416666666668), (SRTM3, -SRTM3));
     assert_eq!((r.width, r.height), (348, 264));
     let Some(n) = check(&BAYREUTH_NORTH, 0.0) else {
         return;
     };
     // gdalinfo: Origin = (11.389583333333334,50.100416666666668) (AREA_OR_POINT=Point)
-    check_transform(
-        &n,
-        (11.389583333333334, 50.100416666666668),
-        (SRTM3, -SRTM3),
-    );
+    check_transform(&n, (11.389583333333334, 50.100416666666668), (SRTM3, -SRTM3));
     let Some(s) = check(&BAYREUTH_SOUTH, 0.0) else {
         return;
     };
     // gdalinfo: Origin = (11.389583333333334,50.000416666666666)
-    check_transform(
-        &s,
-        (11.389583333333334, 50.000416666666666),
-        (SRTM3, -SRTM3),
-    );
+    check_transform(&s, (11.389583333333334, 50.000416666666666), (SRTM3, -SRTM3));
     assert_eq!(r.min_max(), Some((285.0, 606.0)));
 }
 
@@ -466,11 +367,7 @@ fn juan_de_fuca_full_tile() {
     let Some(r) = check(&JDF, 0.0) else { return };
     assert_eq!((r.width, r.height), (3601, 3601));
     // gdalinfo: Origin = (-125.000138888888884,49.000138888888891)
-    check_transform(
-        &r,
-        (-125.000138888888884, 49.000138888888891),
-        (SRTM1, -SRTM1),
-    );
+    check_transform(&r, (-125.000138888888884, 49.000138888888891), (SRTM1, -SRTM1));
     let frac = r.nodata_count() as f64 / r.data.len() as f64;
     eprintln!("N48W125_srtm1.tif: {:.2} % nodata", frac * 100.0);
     assert!((0.49..0.51).contains(&frac), "{frac}");

@@ -15,63 +15,32 @@ fn identity_grid_reproduces_the_raster() {
     };
     let r = read_dem(&p).unwrap();
     let t = r.transform;
-    let out = resample(
-        &r,
-        Crs::Geographic,
-        t.origin_x,
-        t.origin_y,
-        t.dx,
-        r.width,
-        r.height,
-    );
+    let out = resample(&r, Crs::Geographic, t.origin_x, t.origin_y, t.dx, r.width, r.height);
     assert_eq!((out.width, out.height), (r.width, r.height));
     assert_eq!(out.transform.dy, -t.dx);
     for (i, (a, b)) in out.data.iter().zip(&r.data).enumerate() {
-        assert!(
-            a == b || (a.is_nan() && b.is_nan()),
-            "sample {i}: {a} vs {b}"
-        );
+        assert!(a == b || (a.is_nan() && b.is_nan()), "sample {i}: {a} vs {b}");
     }
     // One pixel beyond the east edge is outside.
-    let out = resample(
-        &r,
-        Crs::Geographic,
-        t.origin_x + t.dx,
-        t.origin_y,
-        t.dx,
-        r.width,
-        1,
-    );
+    let out = resample(&r, Crs::Geographic, t.origin_x + t.dx, t.origin_y, t.dx, r.width, 1);
     assert!(out.data[r.width - 1].is_nan());
     assert!(!out.data[0].is_nan());
 }
 
 #[test]
 fn geographic_to_utm_matches_the_gdal_warped_file() {
-    let (Some(g), Some(u)) = (
-        data_file("andorra/andorra_srtm3.tif"),
-        data_file("andorra/andorra_utm31n_f32_tiled.tif"),
-    ) else {
+    let (Some(g), Some(u)) =
+        (data_file("andorra/andorra_srtm3.tif"), data_file("andorra/andorra_utm31n_f32_tiled.tif"))
+    else {
         return;
     };
     let geo = read_dem(&g).unwrap();
     let utm = read_dem(&u).unwrap();
     let t = utm.transform;
     let start = Instant::now();
-    let out = resample(
-        &geo, utm.crs, t.origin_x, t.origin_y, t.dx, utm.width, utm.height,
-    );
-    eprintln!(
-        "resample 480x288 geographic -> 370x290 UTM in {:.1} ms",
-        start.elapsed().as_secs_f64() * 1e3
-    );
-    assert_eq!(
-        out.crs,
-        Crs::Utm {
-            zone: 31,
-            north: true
-        }
-    );
+    let out = resample(&geo, utm.crs, t.origin_x, t.origin_y, t.dx, utm.width, utm.height);
+    eprintln!("resample 480x288 geographic -> 370x290 UTM in {:.1} ms", start.elapsed().as_secs_f64() * 1e3);
+    assert_eq!(out.crs, Crs::Utm { zone: 31, north: true });
     let (mut n, mut sum) = (0usize, 0.0f64);
     let mut diffs = Vec::new();
     for (a, b) in out.data.iter().zip(&utm.data) {
@@ -110,10 +79,7 @@ fn utm_to_geographic_round_trip() {
             let got = out.data[j * 300 + i];
             match want {
                 Some(w) => {
-                    assert!(
-                        (got as f64 - w).abs() < 1e-3,
-                        "({lon}, {lat}): {got} vs {w}"
-                    );
+                    assert!((got as f64 - w).abs() < 1e-3, "({lon}, {lat}): {got} vs {w}");
                     checked += 1;
                 }
                 None => assert!(got.is_nan()),

@@ -51,15 +51,8 @@ fn check_fill(rel: &str) -> Option<(Raster, usize, f64)> {
     let t = Instant::now();
     let filled = fill_voids(&mut r);
     let secs = t.elapsed().as_secs_f64();
-    eprintln!(
-        "fill_voids({rel}): {filled} of {before} nodata pixels filled in {:.1} ms",
-        secs * 1e3
-    );
-    assert_eq!(
-        filled,
-        before - outside,
-        "every enclosed void pixel is filled"
-    );
+    eprintln!("fill_voids({rel}): {filled} of {before} nodata pixels filled in {:.1} ms", secs * 1e3);
+    assert_eq!(filled, before - outside, "every enclosed void pixel is filled");
     assert_eq!(r.nodata_count(), outside, "border-connected voids stay NaN");
     // IDW stays within the range of the boundary values.
     let (lo2, hi2) = r.min_max().unwrap();
@@ -76,11 +69,7 @@ fn andorra_hgt_voids() {
     // Deterministic.
     let mut again = read_dem(&r.source).unwrap();
     fill_voids(&mut again);
-    assert!(again
-        .data
-        .iter()
-        .zip(&r.data)
-        .all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert!(again.data.iter().zip(&r.data).all(|(a, b)| a.to_bits() == b.to_bits()));
 }
 
 #[test]

@@ -57,11 +57,7 @@ struct Reference {
 }
 
 const REFERENCES: [Reference; 2] = [
-    Reference {
-        file: "andorra/andorra.osm.pbf",
-        osmium: [292, 82, 44, 9, 26, 1614],
-        extra: [0, 0, 0, 0, 0, 0],
-    },
+    Reference { file: "andorra/andorra.osm.pbf", osmium: [292, 82, 44, 9, 26, 1614], extra: [0, 0, 0, 0, 0, 0] },
     Reference {
         file: "bayreuth/north-bayreuth.osm.pbf",
         osmium: [4267, 144, 87, 43, 168, 2056],
@@ -70,16 +66,8 @@ const REFERENCES: [Reference; 2] = [
 ];
 
 fn count(objs: &[OsmObject], key: &str, value: &str, geom: &str) -> u64 {
-    objs.iter()
-        .filter(|o| {
-            if geom == "area" {
-                is_area(o)
-            } else {
-                is_line(o)
-            }
-        })
-        .filter(|o| has(o, key, value))
-        .count() as u64
+    objs.iter().filter(|o| if geom == "area" { is_area(o) } else { is_line(o) }).filter(|o| has(o, key, value)).count()
+        as u64
 }
 
 fn within_1pct(a: u64, b: u64) -> bool {
@@ -91,23 +79,12 @@ fn osmium_counts(file: &Path) -> [u64; 6] {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("all.geojsonseq");
     let status = std::process::Command::new("osmium")
-        .args([
-            "export",
-            "-f",
-            "geojsonseq",
-            "--attributes=type,id",
-            "-O",
-            "-o",
-        ])
+        .args(["export", "-f", "geojsonseq", "--attributes=type,id", "-O", "-o"])
         .arg(&out)
         .arg(file)
         .status()
         .expect("run osmium");
-    assert!(
-        status.success(),
-        "osmium export failed on {}",
-        file.display()
-    );
+    assert!(status.success(), "osmium export failed on {}", file.display());
     let text = std::fs::read_to_string(&out).unwrap();
     let mut counts = [0u64; 6];
     for line in text.lines() {
@@ -158,17 +135,10 @@ fn counts_match_osmium() {
                 r.extra[i]
             );
             if let Some(lc) = live_counts {
-                assert_eq!(
-                    lc[i], r.osmium[i],
-                    "{}: live osmium count for {k}={v} changed",
-                    r.file
-                );
+                assert_eq!(lc[i], r.osmium[i], "{}: live osmium count for {k}={v} changed", r.file);
             }
         }
-        eprintln!(
-            "{}: (read_osm, osmium, extra) {report:?}; stats {stats:?}",
-            r.file
-        );
+        eprintln!("{}: (read_osm, osmium, extra) {report:?}; stats {stats:?}", r.file);
     }
 }
 
@@ -176,18 +146,13 @@ fn counts_match_osmium() {
 fn element_counts_match_readme() {
     // From shared/data/README.md (the Bayreuth relation count from
     // `osmium fileinfo -e`).
-    for (file, nodes, ways, relations) in [
-        ("andorra/andorra.osm.pbf", 69_644, 2_725, 74),
-        ("bayreuth/north-bayreuth.osm.pbf", 58_631, 7_801, 179),
-    ] {
+    for (file, nodes, ways, relations) in
+        [("andorra/andorra.osm.pbf", 69_644, 2_725, 74), ("bayreuth/north-bayreuth.osm.pbf", 58_631, 7_801, 179)]
+    {
         let Some(path) = data_file(file) else {
             continue;
         };
         let (_, stats) = read_all(&path);
-        assert_eq!(
-            (stats.nodes, stats.ways, stats.relations),
-            (nodes, ways, relations),
-            "{file}"
-        );
+        assert_eq!((stats.nodes, stats.ways, stats.relations), (nodes, ways, relations), "{file}");
     }
 }

@@ -49,10 +49,7 @@ fn run_cases(name: &str, original: &[u8], seed: u64, flips: usize) -> (usize, us
     }
     let (mut ok, mut err) = (0, 0);
     let mut panicked = Vec::new();
-    let opts = ReadOptions {
-        points: true,
-        ..ReadOptions::default()
-    };
+    let opts = ReadOptions { points: true, ..ReadOptions::default() };
     for (label, data) in cases {
         std::fs::write(&path, &data).unwrap();
         match catch_unwind(AssertUnwindSafe(|| read_osm(&path, &opts))) {
@@ -121,9 +118,6 @@ fn corrupt_uncompressed_pbf() {
     assert!(status.success());
     let data = std::fs::read(&raw).unwrap();
     let (ok, err, panicked) = run_cases("andorra-raw.osm.pbf", &data, 0x5EED, 60);
-    eprintln!(
-        "andorra-raw.osm.pbf: {ok} read, {err} errors, {} panics",
-        panicked.len()
-    );
+    eprintln!("andorra-raw.osm.pbf: {ok} read, {err} errors, {} panics", panicked.len());
     assert!(panicked.is_empty(), "read_osm panicked on: {panicked:#?}");
 }

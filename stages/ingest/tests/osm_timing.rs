@@ -28,18 +28,12 @@ fn best_of<F: FnMut()>(n: usize, mut f: F) -> Duration {
 fn time_read_osm_vs_osmium() {
     for (file, bbox) in [
         ("andorra/andorra.osm.pbf", [1.422, 42.435, 1.780, 42.657]),
-        (
-            "bayreuth/north-bayreuth.osm.pbf",
-            [11.399, 49.883, 11.675, 50.096],
-        ),
+        ("bayreuth/north-bayreuth.osm.pbf", [11.399, 49.883, 11.675, 50.096]),
     ] {
         let Some(path) = data_file(file) else {
             continue;
         };
-        let opts = ReadOptions {
-            bbox,
-            ..ReadOptions::default()
-        };
+        let opts = ReadOptions { bbox, ..ReadOptions::default() };
         let mut kept = 0;
         let ours = best_of(5, || kept = read_osm(&path, &opts).unwrap().0.len());
         let theirs = osmium_available().then(|| {
@@ -59,10 +53,7 @@ fn time_read_osm_vs_osmium() {
             "{file}: read_osm {:.1} ms ({kept} objects, {} threads), osmium export {}",
             ours.as_secs_f64() * 1e3,
             rayon::current_num_threads(),
-            theirs.map_or("n/a".to_string(), |d| format!(
-                "{:.1} ms",
-                d.as_secs_f64() * 1e3
-            ))
+            theirs.map_or("n/a".to_string(), |d| format!("{:.1} ms", d.as_secs_f64() * 1e3))
         );
     }
 }

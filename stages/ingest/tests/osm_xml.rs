@@ -5,9 +5,7 @@ mod common_osm;
 
 use common_osm::{fixture, has, read_all};
 use geo::{Area, Validation, Winding};
-use landscaper_ingest::osm::{
-    read_osm, ObjKind, OsmError, OsmGeometry, OsmId, OsmObject, ReadOptions,
-};
+use landscaper_ingest::osm::{read_osm, ObjKind, OsmError, OsmGeometry, OsmId, OsmObject, ReadOptions};
 
 fn find(objs: &[OsmObject], kind: ObjKind, id: i64) -> Option<&OsmObject> {
     objs.iter().find(|o| o.id == OsmId { kind, id })
@@ -45,11 +43,7 @@ fn multipolygon_cases() {
     check_valid(a);
     assert_eq!(a.0.len(), 1);
     assert_eq!(a.0[0].interiors().len(), 0);
-    assert!(
-        close(a.unsigned_area(), 1.0, 1e-12),
-        "{}",
-        a.unsigned_area()
-    );
+    assert!(close(a.unsigned_area(), 1.0, 1e-12), "{}", a.unsigned_area());
     assert_eq!(a.0[0].exterior().0.len(), 5);
 
     // B: lake / island / pond.
@@ -58,11 +52,7 @@ fn multipolygon_cases() {
     assert_eq!(b.0.len(), 2, "lake with hole + pond");
     let holes: usize = b.0.iter().map(|p| p.interiors().len()).sum();
     assert_eq!(holes, 1);
-    assert!(
-        close(b.unsigned_area(), 13.0, 1e-12),
-        "{}",
-        b.unsigned_area()
-    );
+    assert!(close(b.unsigned_area(), 13.0, 1e-12), "{}", b.unsigned_area());
 
     // C: missing member, present members still close.
     let c = area_of(&objs, rel, 102);
@@ -78,11 +68,7 @@ fn multipolygon_cases() {
     let d = area_of(&objs, rel, 105);
     check_valid(d);
     assert_eq!(d.0.len(), 1);
-    assert!(
-        close(d.unsigned_area(), 1.0 + 5e-8, 1e-12),
-        "{}",
-        d.unsigned_area()
-    );
+    assert!(close(d.unsigned_area(), 1.0 + 5e-8, 1e-12), "{}", d.unsigned_area());
     // E: big gap, dropped.
     assert!(find(&objs, rel, 106).is_none());
 
@@ -102,46 +88,23 @@ fn multipolygon_cases() {
 
     // Exactly these objects: the member ways are untagged.
     let ids: Vec<String> = objs.iter().map(|o| o.id.to_string()).collect();
-    assert_eq!(
-        ids,
-        [
-            "relation/100",
-            "relation/101",
-            "relation/102",
-            "relation/105",
-            "relation/107"
-        ]
-    );
+    assert_eq!(ids, ["relation/100", "relation/101", "relation/102", "relation/105", "relation/107"]);
 
     assert_eq!(stats.nodes, 48);
     assert_eq!(stats.ways, 17);
     assert_eq!(stats.relations, 8);
     assert_eq!(stats.kept, 5);
-    assert_eq!(
-        stats.skipped.get("missing member way"),
-        Some(&2),
-        "{stats:?}"
-    );
+    assert_eq!(stats.skipped.get("missing member way"), Some(&2), "{stats:?}");
     assert_eq!(stats.skipped.get("unclosed ring"), Some(&1), "{stats:?}");
     assert_eq!(stats.repaired.get("closed gap"), Some(&1), "{stats:?}");
-    assert_eq!(
-        stats.repaired.get("assembled from members present"),
-        Some(&1)
-    );
+    assert_eq!(stats.repaired.get("assembled from members present"), Some(&1));
     assert_eq!(stats.skipped.values().sum::<u64>(), 3, "{stats:?}");
-    assert_eq!(
-        stats.repaired.get("self-intersection fixed"),
-        None,
-        "{stats:?}"
-    );
+    assert_eq!(stats.repaired.get("self-intersection fixed"), None, "{stats:?}");
 }
 
 #[test]
 fn way_cases() {
-    let opts = ReadOptions {
-        points: true,
-        ..ReadOptions::default()
-    };
+    let opts = ReadOptions { points: true, ..ReadOptions::default() };
     let (objs, stats) = read_osm(&fixture("ways.osm"), &opts).unwrap();
     let way = ObjKind::Way;
 
@@ -175,24 +138,15 @@ fn way_cases() {
     }
     assert!(find(&objs, way, 6).is_none());
     assert!(find(&objs, way, 7).is_none());
-    assert!(matches!(
-        find(&objs, way, 8).unwrap().geometry,
-        OsmGeometry::Line(_)
-    ));
+    assert!(matches!(find(&objs, way, 8).unwrap().geometry, OsmGeometry::Line(_)));
     assert!(find(&objs, way, 9).is_none(), "untagged");
-    assert!(matches!(
-        find(&objs, way, 10).unwrap().geometry,
-        OsmGeometry::Line(_)
-    ));
+    assert!(matches!(find(&objs, way, 10).unwrap().geometry, OsmGeometry::Line(_)));
     let farm = find(&objs, way, 13).unwrap();
     assert_eq!(farm.tag("name"), Some("Fish & Chips field"));
     assert_eq!(farm.tags[0].0, "landuse", "tags sorted by key");
 
     let bench = find(&objs, ObjKind::Node, 500).expect("point");
-    assert_eq!(
-        bench.geometry,
-        OsmGeometry::Point(geo_types::Point::new(7.5, 0.25))
-    );
+    assert_eq!(bench.geometry, OsmGeometry::Point(geo_types::Point::new(7.5, 0.25)));
     assert_eq!(stats.skipped.get("missing nodes"), Some(&2), "{stats:?}");
     assert_eq!(objs.len(), 9);
     assert_eq!(stats.kept, 9);
@@ -206,10 +160,7 @@ fn way_cases() {
 #[test]
 fn bbox_keeps_touching_and_containing_objects() {
     // A box inside the roundabout's square, touching no node at all.
-    let opts = ReadOptions {
-        bbox: [3.2, 0.2, 3.4, 0.4],
-        ..ReadOptions::default()
-    };
+    let opts = ReadOptions { bbox: [3.2, 0.2, 3.4, 0.4], ..ReadOptions::default() };
     let (objs, stats) = read_osm(&fixture("ways.osm"), &opts).unwrap();
     let ids: Vec<String> = objs.iter().map(|o| o.id.to_string()).collect();
     assert_eq!(ids, ["way/2", "way/13"]);
@@ -219,10 +170,7 @@ fn bbox_keeps_touching_and_containing_objects() {
 #[test]
 fn tag_filter_is_applied() {
     let only_buildings = |t: &[(&str, &str)]| t.iter().any(|(k, _)| *k == "building");
-    let opts = ReadOptions {
-        wanted: &only_buildings,
-        ..ReadOptions::default()
-    };
+    let opts = ReadOptions { wanted: &only_buildings, ..ReadOptions::default() };
     let (objs, stats) = read_osm(&fixture("ways.osm"), &opts).unwrap();
     let ids: Vec<String> = objs.iter().map(|o| o.id.to_string()).collect();
     assert_eq!(ids, ["way/1"]);
@@ -230,10 +178,7 @@ fn tag_filter_is_applied() {
 
     // Old-style multipolygons are asked with their outer way's tags.
     let wood = |t: &[(&str, &str)]| t.contains(&("natural", "wood"));
-    let opts = ReadOptions {
-        wanted: &wood,
-        ..ReadOptions::default()
-    };
+    let opts = ReadOptions { wanted: &wood, ..ReadOptions::default() };
     let (objs, _) = read_osm(&fixture("multipolygons.osm"), &opts).unwrap();
     let ids: Vec<String> = objs.iter().map(|o| o.id.to_string()).collect();
     assert_eq!(ids, ["relation/107"]);
@@ -260,16 +205,11 @@ fn gzip_and_errors() {
     let e = read_osm(&trunc, &ReadOptions::default()).unwrap_err();
     let msg = e.to_string();
     assert!(matches!(e, OsmError::Xml { .. }), "{msg}");
-    assert!(
-        msg.contains("t.osm") && msg.contains("malformed OSM XML"),
-        "{msg}"
-    );
+    assert!(msg.contains("t.osm") && msg.contains("malformed OSM XML"), "{msg}");
 
     let html = dir.path().join("page.osm");
     std::fs::write(&html, "<html><body>404</body></html>").unwrap();
-    let msg = read_osm(&html, &ReadOptions::default())
-        .unwrap_err()
-        .to_string();
+    let msg = read_osm(&html, &ReadOptions::default()).unwrap_err().to_string();
     assert!(msg.contains("root element is <html>"), "{msg}");
 
     let junk = dir.path().join("junk.bin");
@@ -280,15 +220,9 @@ fn gzip_and_errors() {
 
 #[test]
 fn osm_id_display_and_order() {
-    let w = OsmId {
-        kind: ObjKind::Way,
-        id: 123,
-    };
+    let w = OsmId { kind: ObjKind::Way, id: 123 };
     assert_eq!(w.to_string(), "way/123");
-    let n = OsmId {
-        kind: ObjKind::Node,
-        id: 999,
-    };
+    let n = OsmId { kind: ObjKind::Node, id: 999 };
     assert!(n < w);
     let json = serde_json::to_string(&w).unwrap();
     assert_eq!(serde_json::from_str::<OsmId>(&json).unwrap(), w);

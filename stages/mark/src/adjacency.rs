@@ -46,10 +46,7 @@ impl Adjacency {
                 return Err(MarkError::BadMesh(format!("edge ({a}, {b}) is shared by {} triangles", j - i)));
             }
             let key = (sides[i].0, sides[i].1);
-            let c = m
-                .constraints
-                .binary_search_by(|c| (c.a, c.b).cmp(&key))
-                .map_or(NONE, |x| x as u32);
+            let c = m.constraints.binary_search_by(|c| (c.a, c.b).cmp(&key)).map_or(NONE, |x| x as u32);
             for s in &sides[i..j] {
                 constraint[s.2 as usize][s.3 as usize] = c;
             }

@@ -57,8 +57,11 @@ pub fn resolve(
     let mut state_cset = vec![NONE; tree.sets.len()];
     let mut state_visible = vec![u32::MAX; tree.sets.len()];
     for (s, set) in tree.sets.iter().enumerate() {
-        let cands: Vec<u32> = set.iter().copied().filter(|&g| !set.iter().any(|&h| tree.strictly_inside(h, g))).collect();
-        let Some(&first) = cands.first() else { continue };
+        let cands: Vec<u32> =
+            set.iter().copied().filter(|&g| !set.iter().any(|&h| tree.strictly_inside(h, g))).collect();
+        let Some(&first) = cands.first() else {
+            continue;
+        };
         if cands.iter().all(|&c| class[c as usize] == class[first as usize]) {
             state_visible[s] = cands.iter().copied().min_by(|&a, &b| tree.cmp(a, b)).unwrap_or(u32::MAX);
         } else {

@@ -26,8 +26,10 @@ pub fn build(m: &Mesh, adj: &Adjacency, visible: &[u32], class: &[u16]) -> Vec<S
 }
 
 /// Closed boundary loops of the triangles of `feature` (region on the left:
-/// outer loops CCW, holes CW). At a vertex where the submesh touches itself,
-/// the loop takes the tightest turn, so every loop is simple.
+/// outer loops CCW, holes CW). At a vertex where the submesh touches itself
+/// the loop takes the tightest turn (the first boundary edge clockwise from
+/// where it came), so a loop never crosses itself; it may touch itself, e.g.
+/// a hole touching the outer ring gives one loop through that vertex twice.
 fn loops(m: &Mesh, adj: &Adjacency, visible: &[u32], feature: u32, tris: &[u32]) -> Vec<Vec<u32>> {
     let mut edges: Vec<(u32, u32)> = Vec::new();
     for &t in tris {
@@ -82,4 +84,46 @@ fn loops(m: &Mesh, adj: &Adjacency, visible: &[u32], feature: u32, tris: &[u32])
         result.push(lp);
     }
     result
+}
+
+/// A submesh's boundary loops as polygons in model mm: each counter-clockwise
+/// loop is an exterior, each clockwise loop a hole of the smallest exterior
+/// around it. Loops do not share edges, so the midpoint of a hole's first edge
+/// lies strictly inside its exterior.
+pub fn polygons(sub: &Submesh, mesh: &Mesh) -> geo_types::MultiPolygon<f64> {
+    use geo::{Area, Contains};
+    use geo_types::{Coord, LineString, Point, Polygon};
+    let ring = |l: &[u32]| {
+        let mut pts: Vec<Coord<f64>> =
+            l.iter().map(|&v| Coord { x: mesh.vertices[v as usize][0], y: mesh.vertices[v as usize][1] }).collect();
+        pts.push(pts[0]);
+        LineString::new(pts)
+    };
+    let (mut outers, mut holes) = (Vec::new(), Vec::new());
+    for l in sub.boundary.iter().filter(|l| l.len() >= 3) {
+        let r = ring(l);
+        let area = Polygon::new(r.clone(), vec![]).signed_area();
+        if area > 0.0 {
+            outers.push((Polygon::new(r, vec![]), area));
+        } else if area < 0.0 {
+            holes.push(r);
+        }
+    }
+    let mut interiors: Vec<Vec<LineString<f64>>> = vec![Vec::new(); outers.len()];
+    for h in holes {
+        let (a, b) = (h.0[0], h.0[1]);
+        let mid = Point::new((a.x + b.x) / 2.0, (a.y + b.y) / 2.0);
+        let best = outers
+            .iter()
+            .enumerate()
+            .filter(|(_, (p, _))| p.contains(&mid))
+            .min_by(|x, y| x.1 .1.total_cmp(&y.1 .1))
+            .map(|(i, _)| i);
+        if let Some(i) = best {
+            interiors[i].push(h);
+        }
+    }
+    geo_types::MultiPolygon(
+        outers.into_iter().zip(interiors).map(|((p, _), holes)| Polygon::new(p.into_inner().0, holes)).collect(),
+    )
 }

@@ -79,22 +79,15 @@ pub fn build(w: &Windings, tri_area: &[f64], features: usize) -> Tree {
     }
     let supersets: Vec<Vec<u32>> = supersets.into_iter().map(Option::unwrap_or_default).collect();
     let mut tree = Tree { count, area, sets, supersets, smallest: Vec::new(), parent: Vec::new(), depth: 0 };
-    tree.smallest = tree
-        .sets
-        .iter()
-        .map(|set| set.iter().copied().min_by(|&a, &b| tree.cmp(a, b)).unwrap_or(u32::MAX))
-        .collect();
+    tree.smallest =
+        tree.sets.iter().map(|set| set.iter().copied().min_by(|&a, &b| tree.cmp(a, b)).unwrap_or(u32::MAX)).collect();
     tree.parent = (0..features as u32)
         .map(|i| {
-            tree.supersets[i as usize]
-                .iter()
-                .copied()
-                .filter(|&j| tree.below(i, j))
-                .min_by(|&a, &b| tree.cmp(a, b))
+            tree.supersets[i as usize].iter().copied().filter(|&j| tree.below(i, j)).min_by(|&a, &b| tree.cmp(a, b))
         })
         .collect();
     let mut depth = vec![0usize; features];
-    for i in 0..features {
+    for (i, d_i) in depth.iter_mut().enumerate() {
         if tree.count[i] == 0 {
             continue;
         }
@@ -104,7 +97,7 @@ pub fn build(w: &Windings, tri_area: &[f64], features: usize) -> Tree {
             d += 1;
             f = p as usize;
         }
-        depth[i] = d;
+        *d_i = d;
     }
     tree.depth = depth.into_iter().max().unwrap_or(0);
     tree

@@ -38,7 +38,7 @@ fn star(r: &mut Rng, c: [f64; 2], r0: f64, r1: f64, n: usize, lattice: bool) -> 
 fn containing_sets_match_point_in_polygon() {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let mut checked = 0;
-    for case in 0..12 {
+    for case in 0..50 {
         let mut features: Vec<(u16, MultiPolygon<f64>)> = Vec::new();
         for _ in 0..20 {
             let class = (rng.f() * 4.0) as u16;
@@ -78,22 +78,34 @@ fn containing_sets_match_point_in_polygon() {
         let t = terrain(rect(0.0, 0.0, 100.0, 100.0), g, &["a", "b", "c", "d"], features);
         let tri = triangulate(&t, &TriParams::default(), &NoProgress).unwrap();
         assert_eq!(tri.summary.unrecovered_segments, 0, "case {case}");
-        eprintln!("case {case}: {:?}", tri.summary);
+        assert_eq!(tri.summary.failed_constraints, 0, "case {case}");
+        assert!(tri.summary.max_boundary_deviation_mm < 1e-6, "case {case}: {:?}", tri.summary);
+        assert!(tri.summary.max_error_mm <= 0.05 + 1e-9, "case {case}: {:?}", tri.summary);
         let mesh = &tri.mesh;
         let adj = Adjacency::new(mesh).unwrap();
         let w = winding::grow(mesh, &adj);
         assert_eq!(w.inconsistent, 0, "case {case}");
         let m = mark(&t, &tri, &MarkParams::default(), &NoProgress).unwrap();
-        let mut mismatches = 0;
+        let (mut mismatches, mut slivers, mut sliver_area) = (0, 0, 0.0);
         for (k, tr) in mesh.triangles.iter().enumerate() {
             let v = tr.map(|i| mesh.vertices[i as usize]);
             let c = Point::new((v[0][0] + v[1][0] + v[2][0]) / 3.0, (v[0][1] + v[1][1] + v[2][1]) / 3.0);
+            let ar = ((v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1])) / 2.0;
+            if ar < 1e-9 {
+                // A sliver along a boundary (spade's split points are rounded):
+                // its centroid is on the boundary within rounding, so a
+                // point-in-polygon test cannot decide it.
+                slivers += 1;
+                sliver_area += ar;
+                continue;
+            }
             let expect: Vec<u32> =
                 (0..t.features.len() as u32).filter(|&f| t.features[f as usize].area.contains(&c)).collect();
             let got: Vec<u32> = w.states[w.of[k] as usize].iter().map(|x| x.0).collect();
             if got != expect {
                 mismatches += 1;
-                eprintln!("case {case} triangle {k} at {c:?}: got {got:?}, expected {expect:?}");
+                eprintln!("case {case} triangle {k} at {c:?} area {ar:.3e}: got {got:?}, expected {expect:?}");
+                continue;
             }
             // f_t is one of them, and the one with the smallest polygon area
             // unless two areas are within 1 %.
@@ -110,7 +122,11 @@ fn containing_sets_match_point_in_polygon() {
             }
             checked += 1;
         }
-        eprintln!("case {case}: {mismatches} mismatches of {}", mesh.triangles.len());
+        eprintln!(
+            "case {case}: {mismatches} mismatches, {slivers} slivers ({sliver_area:.1e} mm²) of {}",
+            mesh.triangles.len()
+        );
+        assert!(sliver_area < 1e-6);
         assert_eq!(mismatches, 0, "case {case}");
         // The tree: a parent's submesh contains the child's.
         for (f, p) in m.parent.iter().enumerate() {
@@ -118,11 +134,14 @@ fn containing_sets_match_point_in_polygon() {
                 for (k, s) in w.of.iter().enumerate() {
                     let set = &w.states[*s as usize];
                     if set.iter().any(|x| x.0 == f as u32) {
-                        assert!(set.iter().any(|x| x.0 == *p), "case {case}: triangle {k} in {f} but not in its parent {p}");
+                        assert!(
+                            set.iter().any(|x| x.0 == *p),
+                            "case {case}: triangle {k} in {f} but not in its parent {p}"
+                        );
                     }
                 }
             }
         }
     }
-    assert!(checked > 5000, "{checked}");
+    assert!(checked > 50_000, "{checked}");
 }

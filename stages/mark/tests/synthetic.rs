@@ -66,7 +66,11 @@ fn loop_areas(tri: &Triangulated, m: &Marked, feature: u32) -> Vec<f64> {
 fn nested_three_deep() {
     let t = world(
         &["a", "b", "c"],
-        vec![(0, mp(rect(10.0, 10.0, 90.0, 90.0))), (1, mp(rect(20.0, 20.0, 80.0, 80.0))), (2, mp(rect(30.0, 30.0, 70.0, 70.0)))],
+        vec![
+            (0, mp(rect(10.0, 10.0, 90.0, 90.0))),
+            (1, mp(rect(20.0, 20.0, 80.0, 80.0))),
+            (2, mp(rect(30.0, 30.0, 70.0, 70.0))),
+        ],
     );
     let (tri, m) = run(&t, &MarkParams::default());
     let f = |c| {
@@ -94,10 +98,17 @@ fn nested_three_deep() {
 
 #[test]
 fn hole_inside_a_hole_and_a_hole_touching_its_outer_ring() {
-    let a = poly(&[[10.0, 10.0], [90.0, 10.0], [90.0, 90.0], [10.0, 90.0]], &[&[[30.0, 30.0], [30.0, 70.0], [70.0, 70.0], [70.0, 30.0]]]);
-    let b = poly(&[[40.0, 40.0], [60.0, 40.0], [60.0, 60.0], [40.0, 60.0]], &[&[[45.0, 45.0], [45.0, 55.0], [55.0, 55.0], [55.0, 45.0]]]);
+    let a = poly(
+        &[[10.0, 10.0], [90.0, 10.0], [90.0, 90.0], [10.0, 90.0]],
+        &[&[[30.0, 30.0], [30.0, 70.0], [70.0, 70.0], [70.0, 30.0]]],
+    );
+    let b = poly(
+        &[[40.0, 40.0], [60.0, 40.0], [60.0, 60.0], [40.0, 60.0]],
+        &[&[[45.0, 45.0], [45.0, 55.0], [55.0, 55.0], [55.0, 45.0]]],
+    );
     // A hole of C touches C's outer ring at (92, 50).
-    let c = poly(&[[92.0, 20.0], [98.0, 20.0], [98.0, 80.0], [92.0, 80.0]], &[&[[92.0, 50.0], [96.0, 60.0], [96.0, 40.0]]]);
+    let c =
+        poly(&[[92.0, 20.0], [98.0, 20.0], [98.0, 80.0], [92.0, 80.0]], &[&[[92.0, 50.0], [96.0, 60.0], [96.0, 40.0]]]);
     let t = world(&["a", "b", "c"], vec![(0, mp(a)), (1, mp(b)), (2, mp(c))]);
     let (tri, m) = run(&t, &MarkParams::default());
     let in_tri = |p: (f64, f64)| {
@@ -130,7 +141,11 @@ fn hole_inside_a_hole_and_a_hole_touching_its_outer_ring() {
 fn shared_boundary_and_touching_the_region_edge() {
     let t = world(
         &["a", "b", "d"],
-        vec![(0, mp(rect(10.0, 10.0, 50.0, 50.0))), (1, mp(rect(50.0, 10.0, 90.0, 50.0))), (2, mp(rect(0.0, 60.0, 40.0, 100.0)))],
+        vec![
+            (0, mp(rect(10.0, 10.0, 50.0, 50.0))),
+            (1, mp(rect(50.0, 10.0, 90.0, 50.0))),
+            (2, mp(rect(0.0, 60.0, 40.0, 100.0))),
+        ],
     );
     let (tri, m) = run(&t, &MarkParams::default());
     check(&tri, &m, |p| {
@@ -154,7 +169,11 @@ fn shared_boundary_and_touching_the_region_edge() {
 fn crossing() -> Terrain {
     world(
         &["forest", "road", "field"],
-        vec![(0, mp(rect(10.0, 10.0, 60.0, 60.0))), (1, mp(rect(0.0, 30.0, 100.0, 34.0))), (2, mp(rect(55.0, 40.0, 100.0, 50.0)))],
+        vec![
+            (0, mp(rect(10.0, 10.0, 60.0, 60.0))),
+            (1, mp(rect(0.0, 30.0, 100.0, 34.0))),
+            (2, mp(rect(55.0, 40.0, 100.0, 50.0))),
+        ],
     )
 }
 
@@ -162,7 +181,8 @@ fn crossing() -> Terrain {
 fn crossing_features_without_priorities_longest_boundary_wins() {
     let (tri, m) = run(&crossing(), &MarkParams::default());
     check(&tri, &m, |p| {
-        let (a, r, b) = (inr(p, 10.0, 10.0, 60.0, 60.0), inr(p, 0.0, 30.0, 100.0, 34.0), inr(p, 55.0, 40.0, 100.0, 50.0));
+        let (a, r, b) =
+            (inr(p, 10.0, 10.0, 60.0, 60.0), inr(p, 0.0, 30.0, 100.0, 34.0), inr(p, 55.0, 40.0, 100.0, 50.0));
         match (a, r, b) {
             // R (400 mm²) is smaller than A; R's sides are 2 × 50 along the overlap, A's 2 × 4.
             (true, true, _) => (1, 1),
@@ -186,7 +206,8 @@ fn crossing_features_with_priorities() {
     let p = MarkParams { priorities: vec![0, 2], min_overlap_mm2: 0.5 };
     let (tri, m) = run(&crossing(), &p);
     check(&tri, &m, |p| {
-        let (a, r, b) = (inr(p, 10.0, 10.0, 60.0, 60.0), inr(p, 0.0, 30.0, 100.0, 34.0), inr(p, 55.0, 40.0, 100.0, 50.0));
+        let (a, r, b) =
+            (inr(p, 10.0, 10.0, 60.0, 60.0), inr(p, 0.0, 30.0, 100.0, 34.0), inr(p, 55.0, 40.0, 100.0, 50.0));
         match (a, r, b) {
             (true, true, _) => (1, 0),
             (true, _, true) => (2, 0),
@@ -224,7 +245,11 @@ fn tiny_overlaps_are_dropped() {
 fn same_polygon_in_two_classes() {
     let t = world(
         &["park", "x", "garden"],
-        vec![(0, mp(rect(10.0, 10.0, 50.0, 50.0))), (2, mp(rect(20.0, 20.0, 30.0, 30.0))), (2, mp(rect(10.0, 10.0, 50.0, 50.0)))],
+        vec![
+            (0, mp(rect(10.0, 10.0, 50.0, 50.0))),
+            (2, mp(rect(20.0, 20.0, 30.0, 30.0))),
+            (2, mp(rect(10.0, 10.0, 50.0, 50.0))),
+        ],
     );
     // No priorities: a tie in boundary length, the lower index wins.
     let (tri, m) = run(&t, &MarkParams::default());

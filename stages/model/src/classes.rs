@@ -102,39 +102,26 @@ impl TagRule {
         };
         let key = key.trim();
         if key.is_empty() || values.iter().any(|v| v.is_empty()) {
-            return Err(format!(
-                "tag rule `{s}` is not valid; write `key`, `key=*`, `key=value` or `key=v1|v2`"
-            ));
+            return Err(format!("tag rule `{s}` is not valid; write `key`, `key=*`, `key=value` or `key=v1|v2`"));
         }
-        Ok(TagRule {
-            key: key.to_string(),
-            values,
-        })
+        Ok(TagRule { key: key.to_string(), values })
     }
 
     /// Whether a tag list (sorted or not) matches this rule.
     pub fn matches<'a>(&self, tags: impl IntoIterator<Item = (&'a str, &'a str)>) -> bool {
-        tags.into_iter().any(|(k, v)| {
-            k == self.key && (self.values.is_empty() || self.values.iter().any(|x| x == v))
-        })
+        tags.into_iter().any(|(k, v)| k == self.key && (self.values.is_empty() || self.values.iter().any(|x| x == v)))
     }
 }
 
 impl FeatureClass {
     /// Parsed `tags` rules (validated by [`FeatureClass::validate`]).
     pub fn rules(&self) -> Vec<TagRule> {
-        self.tags
-            .iter()
-            .filter_map(|s| TagRule::parse(s).ok())
-            .collect()
+        self.tags.iter().filter_map(|s| TagRule::parse(s).ok()).collect()
     }
 
     /// Parsed `exclude` rules.
     pub fn exclude_rules(&self) -> Vec<TagRule> {
-        self.exclude
-            .iter()
-            .filter_map(|s| TagRule::parse(s).ok())
-            .collect()
+        self.exclude.iter().filter_map(|s| TagRule::parse(s).ok()).collect()
     }
 
     /// The material pieces of this class print in (the class name unless set).
@@ -158,22 +145,11 @@ impl FeatureClass {
 
     /// Checks the class; the error says what is wrong.
     pub fn validate(&self) -> Result<(), String> {
-        if self.name.is_empty()
-            || !self
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-        {
-            return Err(format!(
-                "name `{}` must be non-empty ASCII letters, digits, `_` or `-`",
-                self.name
-            ));
+        if self.name.is_empty() || !self.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+            return Err(format!("name `{}` must be non-empty ASCII letters, digits, `_` or `-`", self.name));
         }
         if self.tags.is_empty() {
-            return Err(format!(
-                "class `{}` selects nothing: give at least one tag rule",
-                self.name
-            ));
+            return Err(format!("class `{}` selects nothing: give at least one tag rule", self.name));
         }
         for r in self.tags.iter().chain(&self.exclude) {
             TagRule::parse(r)?;
@@ -194,11 +170,7 @@ impl FeatureClass {
         if !(self.indent_mm.is_finite() && self.indent_mm >= 0.0 && self.min_area_mm2 >= 0.0) {
             return Err("indent_mm and min_area_mm2 must be zero or positive".into());
         }
-        if let Some((k, w)) = self
-            .widths_m
-            .iter()
-            .find(|(_, w)| !(w.is_finite() && **w > 0.0))
-        {
+        if let Some((k, w)) = self.widths_m.iter().find(|(_, w)| !(w.is_finite() && **w > 0.0)) {
             return Err(format!("widths_m.{k} must be positive, got {w}"));
         }
         Ok(())
@@ -246,67 +218,28 @@ pub fn default_feature_classes() -> Vec<FeatureClass> {
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))
     .collect();
-    let mut paths = class(
-        "paths",
-        Path,
-        "#c8a070",
-        &["highway=footway|path|cycleway|bridleway|steps|pedestrian"],
-    );
+    let mut paths = class("paths", Path, "#c8a070", &["highway=footway|path|cycleway|bridleway|steps|pedestrian"]);
     paths.width_m = 2.0;
     paths.exclude = vec!["area=yes".into()];
-    let mut waterways = class(
-        "waterways",
-        Path,
-        "#4a90d9",
-        &["waterway=river|stream|canal|ditch|drain"],
-    );
+    let mut waterways = class("waterways", Path, "#4a90d9", &["waterway=river|stream|canal|ditch|drain"]);
     waterways.width_m = 3.0;
-    waterways.widths_m = [
-        ("river", 15.0),
-        ("canal", 10.0),
-        ("ditch", 1.5),
-        ("drain", 1.5),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_string(), v))
-    .collect();
-    let mut railways = class(
-        "railways",
-        Path,
-        "#555555",
-        &["railway=rail|light_rail|narrow_gauge|tram"],
-    );
+    waterways.widths_m = [("river", 15.0), ("canal", 10.0), ("ditch", 1.5), ("drain", 1.5)]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
+    let mut railways = class("railways", Path, "#555555", &["railway=rail|light_rail|narrow_gauge|tram"]);
     railways.width_m = 4.0;
     let mut buildings = class("buildings", Building, "#c0504d", &["building"]);
     buildings.exclude = vec!["building=no".into()];
     buildings.layer_thickness_mm = 1.5;
     vec![
-        class(
-            "water",
-            Area,
-            "#3070c0",
-            &[
-                "natural=water",
-                "landuse=reservoir|basin",
-                "waterway=riverbank",
-                "water",
-            ],
-        ),
-        class(
-            "forest",
-            Area,
-            "#2e7d32",
-            &["landuse=forest", "natural=wood"],
-        ),
+        class("water", Area, "#3070c0", &["natural=water", "landuse=reservoir|basin", "waterway=riverbank", "water"]),
+        class("forest", Area, "#2e7d32", &["landuse=forest", "natural=wood"]),
         class(
             "grass",
             Area,
             "#9ccc65",
-            &[
-                "landuse=grass|meadow|recreation_ground|village_green",
-                "natural=grassland|heath",
-                "leisure=park",
-            ],
+            &["landuse=grass|meadow|recreation_ground|village_green", "natural=grassland|heath", "leisure=park"],
         ),
         class("residential", Area, "#e0c8a8", &["landuse=residential"]),
         buildings,

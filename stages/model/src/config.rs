@@ -58,6 +58,10 @@ pub struct Config {
     /// the overlap wins.
     #[serde(default)]
     pub priorities: Vec<String>,
+    /// Overlaps between features of different classes smaller than this (mm²)
+    /// are dropped rather than decided by the priority rules.
+    #[serde(default = "d_min_overlap")]
+    pub min_overlap_mm2: f64,
     /// Total clearance between parts that fit together, in mm (paper section 7).
     #[serde(default = "d_offset")]
     pub fit_offset_mm: f64,
@@ -102,12 +106,7 @@ impl Region {
     /// `[lon_min, lat_min, lon_max, lat_max]` of the region.
     pub fn bbox(&self) -> [f64; 4] {
         let r = self.ring();
-        let mut b = [
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ];
+        let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
         for [x, y] in r {
             b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
         }
@@ -136,12 +135,7 @@ pub struct Printer {
 impl Default for Printer {
     /// The paper's MakerGear M2: 200 × 250 mm bed, 200 mm high, 0.4 mm nozzle.
     fn default() -> Self {
-        Printer {
-            bed: Bed::default(),
-            max_height_mm: d_height(),
-            nozzle_mm: d_nozzle(),
-            margin_mm: d_margin(),
-        }
+        Printer { bed: Bed::default(), max_height_mm: d_height(), nozzle_mm: d_nozzle(), margin_mm: d_margin() }
     }
 }
 
@@ -186,10 +180,7 @@ pub struct Triangulation {
 
 impl Default for Triangulation {
     fn default() -> Self {
-        Triangulation {
-            max_error_mm: d_max_error(),
-            max_edge_mm: None,
-        }
+        Triangulation { max_error_mm: d_max_error(), max_edge_mm: None }
     }
 }
 
@@ -210,11 +201,7 @@ pub struct Segmentation {
 
 impl Default for Segmentation {
     fn default() -> Self {
-        Segmentation {
-            rotations: 10,
-            translations: 10,
-            min_piece_area_mm2: d_min_piece(),
-        }
+        Segmentation { rotations: 10, translations: 10, min_piece_area_mm2: d_min_piece() }
     }
 }
 
@@ -232,10 +219,7 @@ pub struct Output {
 
 impl Default for Output {
     fn default() -> Self {
-        Output {
-            dir: None,
-            formats: d_formats(),
-        }
+        Output { dir: None, formats: d_formats() }
     }
 }
 
@@ -273,6 +257,9 @@ fn d_offset() -> f64 {
 }
 fn d_max_error() -> f64 {
     0.05
+}
+fn d_min_overlap() -> f64 {
+    0.5
 }
 fn d_ten() -> u32 {
     10
@@ -324,10 +311,8 @@ pub enum ConfigError {
 impl Config {
     /// Reads, parses, validates a config file and resolves its relative paths.
     pub fn load(path: &Path) -> Result<Config, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            std::fs::read_to_string(path).map_err(|source| ConfigError::Io { file: path.to_path_buf(), source })?;
         let mut cfg = Config::parse(&text, path)?;
         cfg.path = path.to_path_buf();
         let dir = path.parent().unwrap_or(Path::new("."));
@@ -363,13 +348,7 @@ impl Config {
                 Some(i) => message[..i].to_string(),
                 None => message,
             };
-            ConfigError::Parse {
-                file: path.to_path_buf(),
-                line: inner.line(),
-                column: inner.column(),
-                field,
-                message,
-            }
+            ConfigError::Parse { file: path.to_path_buf(), line: inner.line(), column: inner.column(), field, message }
         })?;
         cfg.validate(path)?;
         Ok(cfg)
@@ -388,27 +367,19 @@ impl Config {
         };
         let ring = self.region.ring();
         if ring.len() < 3 {
-            return Err(bad(
-                "region.polygon",
-                "needs at least 3 distinct points".into(),
-            ));
+            return Err(bad("region.polygon", "needs at least 3 distinct points".into()));
         }
         for [lon, lat] in &ring {
             if !(-180.0..=180.0).contains(lon) || !(-84.0..=84.0).contains(lat) {
                 return Err(bad(
                     "region",
-                    format!(
-                        "point ({lon}, {lat}) is outside lon -180..180, lat -84..84 (UTM range)"
-                    ),
+                    format!("point ({lon}, {lat}) is outside lon -180..180, lat -84..84 (UTM range)"),
                 ));
             }
         }
         if let Region::Bbox([x0, y0, x1, y1]) = self.region {
             if x0 >= x1 || y0 >= y1 {
-                return Err(bad(
-                    "region.bbox",
-                    "must be [lon_min, lat_min, lon_max, lat_max] with min < max".into(),
-                ));
+                return Err(bad("region.bbox", "must be [lon_min, lat_min, lon_max, lat_max] with min < max".into()));
             }
         }
         let positive = [
@@ -416,10 +387,7 @@ impl Config {
             ("vertical_exaggeration", self.vertical_exaggeration),
             ("printer.max_height_mm", self.printer.max_height_mm),
             ("printer.nozzle_mm", self.printer.nozzle_mm),
-            (
-                "triangulation.max_error_mm",
-                self.triangulation.max_error_mm,
-            ),
+            ("triangulation.max_error_mm", self.triangulation.max_error_mm),
         ];
         for (field, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -429,11 +397,9 @@ impl Config {
         let non_negative = [
             ("base_thickness_mm", self.base_thickness_mm),
             ("fit_offset_mm", self.fit_offset_mm),
+            ("min_overlap_mm2", self.min_overlap_mm2),
             ("printer.margin_mm", self.printer.margin_mm),
-            (
-                "segmentation.min_piece_area_mm2",
-                self.segmentation.min_piece_area_mm2,
-            ),
+            ("segmentation.min_piece_area_mm2", self.segmentation.min_piece_area_mm2),
         ];
         for (field, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
@@ -441,49 +407,31 @@ impl Config {
             }
         }
         match self.printer.bed {
-            Bed::Rectangle([w, d])
-                if !(w > 2.0 * self.printer.margin_mm && d > 2.0 * self.printer.margin_mm) =>
-            {
+            Bed::Rectangle([w, d]) if !(w > 2.0 * self.printer.margin_mm && d > 2.0 * self.printer.margin_mm) => {
                 return Err(bad(
                     "printer.bed.rectangle",
-                    format!(
-                        "[{w}, {d}] mm leaves no room inside a {} mm margin",
-                        self.printer.margin_mm
-                    ),
+                    format!("[{w}, {d}] mm leaves no room inside a {} mm margin", self.printer.margin_mm),
                 ));
             }
             Bed::Circle(dia) if dia <= 2.0 * self.printer.margin_mm => {
                 return Err(bad(
                     "printer.bed.circle",
-                    format!(
-                        "{dia} mm leaves no room inside a {} mm margin",
-                        self.printer.margin_mm
-                    ),
+                    format!("{dia} mm leaves no room inside a {} mm margin", self.printer.margin_mm),
                 ));
             }
             _ => {}
         }
         if self.segmentation.rotations == 0 || self.segmentation.translations == 0 {
-            return Err(bad(
-                "segmentation",
-                "rotations and translations must be at least 1".into(),
-            ));
+            return Err(bad("segmentation", "rotations and translations must be at least 1".into()));
         }
         if self.inputs.dem.is_empty() {
-            return Err(bad(
-                "inputs.dem",
-                "name at least one DEM file (GeoTIFF)".into(),
-            ));
+            return Err(bad("inputs.dem", "name at least one DEM file (GeoTIFF)".into()));
         }
         let mut names = std::collections::BTreeSet::new();
         for (i, c) in self.features.iter().enumerate() {
-            c.validate()
-                .map_err(|m| bad(&format!("features[{i}]"), m))?;
+            c.validate().map_err(|m| bad(&format!("features[{i}]"), m))?;
             if !names.insert(c.name.as_str()) {
-                return Err(bad(
-                    &format!("features[{i}].name"),
-                    format!("class `{}` is defined twice", c.name),
-                ));
+                return Err(bad(&format!("features[{i}].name"), format!("class `{}` is defined twice", c.name)));
             }
         }
         for (i, p) in self.priorities.iter().enumerate() {

@@ -76,10 +76,7 @@ impl HeightGrid {
     pub fn height(&self, x: f64, y: f64) -> f64 {
         let fx = ((x - self.origin[0]) / self.spacing).clamp(0.0, (self.nx - 1) as f64);
         let fy = ((y - self.origin[1]) / self.spacing).clamp(0.0, (self.ny - 1) as f64);
-        let (i, j) = (
-            (fx as usize).min(self.nx.saturating_sub(2)),
-            (fy as usize).min(self.ny.saturating_sub(2)),
-        );
+        let (i, j) = ((fx as usize).min(self.nx.saturating_sub(2)), (fy as usize).min(self.ny.saturating_sub(2)));
         let (tx, ty) = (fx - i as f64, fy - j as f64);
         if self.nx < 2 || self.ny < 2 {
             return self.at(i, j);

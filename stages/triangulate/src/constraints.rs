@@ -10,7 +10,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use geo_types::{LineString, Polygon};
 use landscaper_model::{HeightGrid, ProgressSink, Terrain};
-use spade::{PositionInTriangulation, Point2, Triangulation};
+use spade::{Point2, PositionInTriangulation, Triangulation};
 
 use crate::{Cdt, TriError, REGION};
 
@@ -84,21 +84,42 @@ fn polygon_rings(poly: &Polygon<f64>, feature: u32, out: &mut Vec<Ring>) {
 }
 
 /// Splits the segment `a → b` (not including `b`) into pieces no longer than
-/// `max_edge` whose bilinear DEM profile is linear within `tol`.
+/// `max_edge` whose bilinear DEM profile is linear within `tol`. The profile
+/// is sampled where the segment crosses grid lines (which includes every grid
+/// sample on it, and the kinks of the bilinear surface) and halfway between.
 fn split_segment(g: &HeightGrid, a: [f64; 2], b: [f64; 2], max_edge: f64, tol: f64, out: &mut Vec<[f64; 2]>) {
     let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
     let k = (len / max_edge).ceil().max(1.0) as usize;
     let at = |t: f64| [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+    // Parameters of grid-line crossings.
+    let mut cross = Vec::new();
+    for axis in 0..2 {
+        let (pa, pb) = ((a[axis] - g.origin[axis]) / g.spacing, (b[axis] - g.origin[axis]) / g.spacing);
+        if pa == pb {
+            continue;
+        }
+        let (lo, hi) = (pa.min(pb).ceil() as i64, pa.max(pb).floor() as i64);
+        for line in lo..=hi {
+            let t = (line as f64 - pa) / (pb - pa);
+            if t > 0.0 && t < 1.0 {
+                cross.push(t);
+            }
+        }
+    }
     for piece in 0..k {
         let (t0, t1) = (piece as f64 / k as f64, (piece + 1) as f64 / k as f64);
-        let pa = if piece == 0 { a } else { at(t0) };
-        out.push(pa);
-        // Profile samples every quarter cell.
-        let m = ((len / k as f64) / (g.spacing / 4.0)).ceil().max(2.0) as usize;
-        let ts: Vec<f64> = (0..=m).map(|s| t0 + (t1 - t0) * s as f64 / m as f64).collect();
+        out.push(if piece == 0 { a } else { at(t0) });
+        let mut ts: Vec<f64> = cross.iter().copied().filter(|&t| t > t0 && t < t1).collect();
+        ts.push(t0);
+        ts.push(t1);
+        ts.sort_by(f64::total_cmp);
+        ts.dedup();
+        let mids: Vec<f64> = ts.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+        ts.extend(mids);
+        ts.sort_by(f64::total_cmp);
         let hs: Vec<f64> = ts.iter().map(|&t| at(t)).map(|q| g.height(q[0], q[1])).collect();
         let mut splits = Vec::new();
-        profile_split(&hs, 0, m, tol, &mut splits);
+        profile_split(&ts, &hs, 0, ts.len() - 1, tol, &mut splits);
         splits.sort_unstable();
         for s in splits {
             out.push(at(ts[s]));
@@ -107,13 +128,13 @@ fn split_segment(g: &HeightGrid, a: [f64; 2], b: [f64; 2], max_edge: f64, tol: f
 }
 
 /// Douglas–Peucker on a height profile: indices in `(i0, i1)` that must be kept.
-fn profile_split(h: &[f64], i0: usize, i1: usize, tol: f64, out: &mut Vec<usize>) {
+fn profile_split(ts: &[f64], h: &[f64], i0: usize, i1: usize, tol: f64, out: &mut Vec<usize>) {
     if i1 <= i0 + 1 {
         return;
     }
     let (mut worst, mut at) = (0.0, i0);
     for s in i0 + 1..i1 {
-        let t = (s - i0) as f64 / (i1 - i0) as f64;
+        let t = (ts[s] - ts[i0]) / (ts[i1] - ts[i0]);
         let e = (h[i0] + t * (h[i1] - h[i0]) - h[s]).abs();
         if e > worst {
             worst = e;
@@ -122,8 +143,8 @@ fn profile_split(h: &[f64], i0: usize, i1: usize, tol: f64, out: &mut Vec<usize>
     }
     if worst > tol {
         out.push(at);
-        profile_split(h, i0, at, tol, out);
-        profile_split(h, at, i1, tol, out);
+        profile_split(ts, h, i0, at, tol, out);
+        profile_split(ts, h, at, i1, tol, out);
     }
 }
 

@@ -15,6 +15,7 @@
 //!   the region, and measures what a regular grid would need ([`stats`]).
 
 pub mod constraints;
+pub mod planar;
 pub mod raster;
 pub mod refine;
 pub mod stats;
@@ -121,6 +122,9 @@ pub struct TriSummary {
     /// Constraint insertions spade aborted even after retries (0 unless the
     /// input is pathologically degenerate).
     pub failed_constraints: usize,
+    /// How far (mm) the triangulation's boundary edges stray from the input
+    /// segments (rounding of split points; ~1e-12 on clean input).
+    pub max_boundary_deviation_mm: f64,
 }
 
 /// The output of the stage.
@@ -160,7 +164,11 @@ pub enum TriError {
 /// Triangulates the terrain: constraints first, then DEM samples.
 pub fn triangulate(t: &Terrain, p: &TriParams, progress: &dyn ProgressSink) -> Result<Triangulated, TriError> {
     let g = &t.heights;
-    if g.nx < 2 || g.ny < 2 || g.z.len() != g.nx * g.ny || !(g.spacing > 0.0) {
+    if g.nx < 2
+        || g.ny < 2
+        || g.z.len() != g.nx * g.ny
+        || g.spacing.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+    {
         return Err(TriError::BadGrid(format!(
             "{}×{} samples with spacing {} ({} values)",
             g.nx,
@@ -169,23 +177,24 @@ pub fn triangulate(t: &Terrain, p: &TriParams, progress: &dyn ProgressSink) -> R
             g.z.len()
         )));
     }
-    if !(p.max_error_mm > 0.0) || !p.max_error_mm.is_finite() {
+    if !(p.max_error_mm.is_finite() && p.max_error_mm > 0.0) {
         return Err(TriError::BadParams(format!("max_error_mm must be > 0, got {}", p.max_error_mm)));
     }
     let max_edge = p.max_edge_mm.unwrap_or(4.0 * g.spacing);
-    if !(max_edge > 0.0) || !max_edge.is_finite() {
+    if !(max_edge.is_finite() && max_edge > 0.0) {
         return Err(TriError::BadParams(format!("max_edge_mm must be > 0, got {max_edge}")));
     }
 
-    let rings = constraints::collect_rings(t, max_edge, p.max_error_mm)?;
+    let mut rings = constraints::collect_rings(t, max_edge, p.max_error_mm)?;
+    planar::split_at_intersections(&mut rings, max_edge);
     let mut cdt = Cdt::new();
     let (pieces, failed_constraints) = constraints::insert(&mut cdt, &rings, progress)?;
-    let (bounds, _) = walk::recover(&cdt, &pieces);
+    let (bounds, ..) = walk::recover(&cdt, &pieces);
     let inside = walk::inside_faces(&cdt, &bounds);
     let refined = refine::refine(&mut cdt, g, inside, max_edge, p.max_error_mm, progress)?;
 
     // The final boundaries and inside flags, recomputed from scratch.
-    let (bounds, unrecovered) = walk::recover(&cdt, &pieces);
+    let (bounds, unrecovered, deviation) = walk::recover(&cdt, &pieces);
     let inside = walk::inside_faces(&cdt, &bounds);
 
     let vertices: Vec<[f64; 3]> = cdt
@@ -226,6 +235,7 @@ pub fn triangulate(t: &Terrain, p: &TriParams, progress: &dyn ProgressSink) -> R
         regular_grid_triangles_at_same_error: st.grid_triangles,
         unrecovered_segments: unrecovered,
         failed_constraints,
+        max_boundary_deviation_mm: deviation,
     };
     tracing::debug!(?summary, "triangulated");
     Ok(Triangulated { mesh, summary })

@@ -103,7 +103,9 @@ impl State<'_> {
             return;
         }
         let z = vs.map(|v| self.z[v.fix().index()]);
-        let Some(plane) = Plane::new(self.g, p, z) else { return };
+        let Some(plane) = Plane::new(self.g, p, z) else {
+            return;
+        };
         let (mut worst, mut at) = (self.tol, u32::MAX);
         let (g, blocked) = (self.g, &self.blocked);
         scan(g, p, |i, j| {
@@ -139,12 +141,8 @@ impl State<'_> {
             .insert_with_hint(p, hint)
             .map_err(|e| TriError::BadCoordinate { feature: u32::MAX, detail: format!("{e:?}") })?;
         self.grow(cdt);
-        let faces: Vec<FixedFaceHandle<InnerTag>> = cdt
-            .vertex(v)
-            .out_edges()
-            .map(|e| e.face())
-            .filter_map(|f| f.fix().as_inner())
-            .collect();
+        let faces: Vec<FixedFaceHandle<InnerTag>> =
+            cdt.vertex(v).out_edges().map(|e| e.face()).filter_map(|f| f.fix().as_inner()).collect();
         for h in faces {
             let f = h.index();
             self.faces[f] = Some(h);
@@ -183,11 +181,7 @@ pub fn refine(
         s.evaluate(cdt, h.index());
     }
     // A rough target for the progress bar: a vertex per max_edge²/2 of area.
-    let area: f64 = cdt
-        .inner_faces()
-        .filter(|f| s.inside[f.fix().index()])
-        .map(|f| f.area())
-        .sum();
+    let area: f64 = cdt.inner_faces().filter(|f| s.inside[f.fix().index()]).map(|f| f.area()).sum();
     let estimate = (area / (0.5 * max_edge * max_edge)) as u64 + 1;
     progress.phase("triangulate: refine", estimate);
     let limit = 2 * g.z.len() + 4 * cdt.num_vertices() + 1000;
@@ -236,7 +230,7 @@ pub fn refine(
             break;
         }
         done += 1;
-        if done % 4096 == 0 {
+        if done.is_multiple_of(4096) {
             progress.inc(4096);
         }
     }

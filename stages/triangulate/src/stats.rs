@@ -41,7 +41,9 @@ pub fn measure(mesh: &Mesh, g: &HeightGrid, max_edge: f64, progress: &dyn Progre
     for t in &mesh.triangles {
         let v = t.map(|k| mesh.vertices[k as usize]);
         let p = v.map(|q| [q[0], q[1]]);
-        let Some(plane) = Plane::new(g, p, v.map(|q| q[2])) else { continue };
+        let Some(plane) = Plane::new(g, p, v.map(|q| q[2])) else {
+            continue;
+        };
         scan(g, p, |i, j| {
             let k = j * g.nx + i;
             if !inside[k] {

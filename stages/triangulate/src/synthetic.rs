@@ -38,7 +38,12 @@ pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon<f64> {
 }
 
 /// A terrain over `region` with the given grid, class names and `(class, area)` features.
-pub fn terrain(region: Polygon<f64>, heights: HeightGrid, classes: &[&str], features: Vec<(u16, MultiPolygon<f64>)>) -> Terrain {
+pub fn terrain(
+    region: Polygon<f64>,
+    heights: HeightGrid,
+    classes: &[&str],
+    features: Vec<(u16, MultiPolygon<f64>)>,
+) -> Terrain {
     Terrain {
         frame: Frame { epsg: 32631, origin: [0.0, 0.0], scale: 10000.0, exaggeration: 1.0, datum_m: 0.0, base_mm: 2.0 },
         region,

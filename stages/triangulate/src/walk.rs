@@ -6,7 +6,8 @@
 //! constraint through a nearby vertex). Rather than tracking those internals,
 //! every piece `from → to` is walked at the end along constraint edges: a
 //! depth-first search that only moves forward along the piece (its projection
-//! parameter strictly increases) and prefers the vertex closest to the line.
+//! parameter increases, up to rounding slack; no vertex twice) and prefers the
+//! vertex closest to the line.
 
 use std::collections::{BTreeMap, VecDeque};
 
@@ -41,25 +42,28 @@ fn chain(cdt: &Cdt, from: u32, to: u32) -> Option<Vec<u32>> {
         ((p.x - pa.x) * dy - (p.y - pa.y) * dx).abs() / len
     };
     let max_dist = 0.5 * len + 1e-9;
+    // Split vertices may sit a rounding error behind or beyond the piece.
+    let slack = crate::constraints::SNAP_MM / len;
     // Explicit DFS: stack of (vertex, candidates not yet tried).
     let mut path = vec![from];
     let mut stack: Vec<Vec<u32>> = Vec::new();
     let mut budget = WALK_BUDGET;
-    let candidates = |c: u32| -> Vec<u32> {
+    let candidates = |c: u32, path: &[u32]| -> Vec<u32> {
         let tc = t(c);
         let mut out: Vec<(bool, f64, u32)> = cdt
             .vertex(FixedVertexHandle::from_index(c as usize))
             .out_edges()
             .filter(|e| e.is_constraint_edge())
             .map(|e| e.to().fix().index() as u32)
-            .filter(|&w| w == to || (t(w) > tc && t(w) < 1.0 + 1e-9 && dist(w) <= max_dist))
+            .filter(|&w| w == to || (t(w) > tc - slack && t(w) < 1.0 + slack && dist(w) <= max_dist))
+            .filter(|w| !path.contains(w))
             .map(|w| (w != to, dist(w), w))
             .collect();
         // Tried last first: reverse order of preference.
         out.sort_by(|a, b| b.0.cmp(&a.0).then(b.1.total_cmp(&a.1)).then(b.2.cmp(&a.2)));
         out.into_iter().map(|x| x.2).collect()
     };
-    stack.push(candidates(from));
+    stack.push(candidates(from, &path));
     while let Some(top) = stack.last_mut() {
         match top.pop() {
             Some(w) => {
@@ -68,7 +72,7 @@ fn chain(cdt: &Cdt, from: u32, to: u32) -> Option<Vec<u32>> {
                     return Some(path);
                 }
                 budget = budget.checked_sub(1)?;
-                let c = candidates(w);
+                let c = candidates(w, &path);
                 stack.push(c);
             }
             None => {
@@ -80,8 +84,10 @@ fn chain(cdt: &Cdt, from: u32, to: u32) -> Option<Vec<u32>> {
     None
 }
 
-/// Boundaries on every constraint edge, and how many pieces could not be walked.
-pub fn recover(cdt: &Cdt, pieces: &[Piece]) -> (Bounds, usize) {
+/// Boundaries on every constraint edge, how many pieces could not be walked,
+/// and the largest distance (mm) of a walked chain's vertex from its piece.
+pub fn recover(cdt: &Cdt, pieces: &[Piece]) -> (Bounds, usize, f64) {
+    let mut deviation: f64 = 0.0;
     let mut bounds = Bounds::new();
     for e in cdt.undirected_edges() {
         if e.is_constraint_edge() {
@@ -93,6 +99,14 @@ pub fn recover(cdt: &Cdt, pieces: &[Piece]) -> (Bounds, usize) {
     for p in pieces {
         match chain(cdt, p.from, p.to) {
             Some(vs) => {
+                let pos = |v: u32| cdt.vertex(FixedVertexHandle::from_index(v as usize)).position();
+                let (pa, pb) = (pos(p.from), pos(p.to));
+                let (dx, dy) = (pb.x - pa.x, pb.y - pa.y);
+                let len = (dx * dx + dy * dy).sqrt();
+                for &v in &vs {
+                    let q = pos(v);
+                    deviation = deviation.max(((q.x - pa.x) * dy - (q.y - pa.y) * dx).abs() / len);
+                }
                 for w in vs.windows(2) {
                     let (a, b) = (w[0], w[1]);
                     let key = (a.min(b), a.max(b));
@@ -105,7 +119,7 @@ pub fn recover(cdt: &Cdt, pieces: &[Piece]) -> (Bounds, usize) {
     if failed > 0 {
         tracing::warn!(failed, "feature boundary segments lost in the triangulation");
     }
-    (bounds, failed)
+    (bounds, failed, deviation)
 }
 
 /// The change of the region winding number when crossing `e` from its right
@@ -118,10 +132,7 @@ fn region_delta(cdt: &Cdt, bounds: &Bounds, e: FixedDirectedEdgeHandle) -> i32 {
     let (a, b) = (h.from().fix().index() as u32, h.to().fix().index() as u32);
     let key = (a.min(b), a.max(b));
     bounds.get(&key).map_or(0, |bs| {
-        bs.iter()
-            .filter(|x| x.feature == REGION)
-            .map(|x| if x.forward == (a < b) { 1 } else { -1 })
-            .sum()
+        bs.iter().filter(|x| x.feature == REGION).map(|x| if x.forward == (a < b) { 1 } else { -1 }).sum()
     })
 }
 

@@ -22,12 +22,18 @@ fn area2(m: &Mesh, t: &[u32; 3]) -> f64 {
 fn busy(h: impl Fn(f64, f64) -> f64) -> Terrain {
     let g = grid(60, 50, 2.0, [-5.0, -5.0], h);
     let features = vec![
-        (0, mp(rect(10.0, 10.0, 50.0, 50.0))),                                    // A
-        (1, mp(rect(30.0, 30.0, 70.0, 60.0))),                                    // B crosses A
-        (1, mp(rect(50.0, 10.0, 90.0, 30.0))),                                    // C shares x=50 with A
-        (2, mp(rect(0.0, 60.0, 40.0, 80.0))),                                     // D touches the region edge
-        (2, mp(poly(&[[60.0, 40.0], [95.0, 40.0], [95.0, 75.0], [60.0, 75.0]], &[&[[70.0, 50.0], [70.0, 65.0], [85.0, 65.0], [85.0, 50.0]]]))), // E with a hole
-        (3, mp(rect(10.0, 10.0, 50.0, 50.0))),                                    // F = A, other class
+        (0, mp(rect(10.0, 10.0, 50.0, 50.0))), // A
+        (1, mp(rect(30.0, 30.0, 70.0, 60.0))), // B crosses A
+        (1, mp(rect(50.0, 10.0, 90.0, 30.0))), // C shares x=50 with A
+        (2, mp(rect(0.0, 60.0, 40.0, 80.0))),  // D touches the region edge
+        (
+            2,
+            mp(poly(
+                &[[60.0, 40.0], [95.0, 40.0], [95.0, 75.0], [60.0, 75.0]],
+                &[&[[70.0, 50.0], [70.0, 65.0], [85.0, 65.0], [85.0, 50.0]]],
+            )),
+        ), // E with a hole
+        (3, mp(rect(10.0, 10.0, 50.0, 50.0))), // F = A, other class
         (0, mp(poly(&[[5.0, 5.0], [95.0, 45.0], [94.0, 46.0], [4.0, 6.0]], &[]))), // G a thin diagonal sliver crossing all
     ];
     terrain(rect(0.0, 0.0, 100.0, 80.0), g, &["a", "b", "c", "d"], features)

@@ -12,15 +12,10 @@ use crate::proj::Crs;
 /// (and non-finite values) become NaN. The result equals the pure-Rust
 /// reader's for the GeoTIFFs both can read.
 pub fn read_dem_gdal(path: &Path) -> Result<Raster, DemError> {
-    let gdal_err = |e: gdal::errors::GdalError| DemError::Gdal {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    };
+    let gdal_err = |e: gdal::errors::GdalError| DemError::Gdal { path: path.to_path_buf(), message: e.to_string() };
     let ds = gdal::Dataset::open(path).map_err(gdal_err)?;
     let (width, height) = ds.raster_size();
-    let gt = ds.geo_transform().map_err(|_| DemError::NoGeoreference {
-        path: path.to_path_buf(),
-    })?;
+    let gt = ds.geo_transform().map_err(|_| DemError::NoGeoreference { path: path.to_path_buf() })?;
     if gt[2] != 0.0 || gt[4] != 0.0 {
         return Err(DemError::UnsupportedGeoreference {
             path: path.to_path_buf(),
@@ -34,12 +29,8 @@ pub fn read_dem_gdal(path: &Path) -> Result<Raster, DemError> {
                 Err(_) => srs.auto_identify_epsg().and_then(|_| srs.auth_code()),
             };
             match code {
-                Ok(c) if c > 0 => {
-                    Crs::from_epsg(c as u32).map_err(|e| DemError::UnsupportedCrs {
-                        path: path.to_path_buf(),
-                        reason: e.to_string(),
-                    })?
-                }
+                Ok(c) if c > 0 => Crs::from_epsg(c as u32)
+                    .map_err(|e| DemError::UnsupportedCrs { path: path.to_path_buf(), reason: e.to_string() })?,
                 _ => {
                     return Err(DemError::UnsupportedCrs {
                         path: path.to_path_buf(),
@@ -49,38 +40,20 @@ pub fn read_dem_gdal(path: &Path) -> Result<Raster, DemError> {
             }
         }
         Err(_) => {
-            return Err(DemError::UnsupportedCrs {
-                path: path.to_path_buf(),
-                reason: "the file has no CRS".into(),
-            })
+            return Err(DemError::UnsupportedCrs { path: path.to_path_buf(), reason: "the file has no CRS".into() })
         }
     };
     let band = ds.rasterband(1).map_err(gdal_err)?;
     let nodata = band.no_data_value();
-    let buf = band
-        .read_as::<f64>((0, 0), (width, height), (width, height), None)
-        .map_err(gdal_err)?;
+    let buf = band.read_as::<f64>((0, 0), (width, height), (width, height), None).map_err(gdal_err)?;
     let (_, values) = buf.into_shape_and_vec();
-    let data = values
-        .into_iter()
-        .map(|v| {
-            if Some(v) == nodata || !v.is_finite() {
-                f32::NAN
-            } else {
-                v as f32
-            }
-        })
-        .collect();
+    let data =
+        values.into_iter().map(|v| if Some(v) == nodata || !v.is_finite() { f32::NAN } else { v as f32 }).collect();
     Ok(Raster {
         width,
         height,
         data,
-        transform: GeoTransform {
-            origin_x: gt[0] + 0.5 * gt[1],
-            origin_y: gt[3] + 0.5 * gt[5],
-            dx: gt[1],
-            dy: gt[5],
-        },
+        transform: GeoTransform { origin_x: gt[0] + 0.5 * gt[1], origin_y: gt[3] + 0.5 * gt[5], dx: gt[1], dy: gt[5] },
         crs,
         source: path.to_path_buf(),
     })

@@ -42,10 +42,7 @@ const RASTER_PIXEL_IS_POINT: u16 = 2;
 
 /// Reads a GeoTIFF DEM.
 pub(super) fn read_geotiff(path: &Path) -> Result<Raster, DemError> {
-    let bytes = std::fs::read(path).map_err(|source| DemError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = std::fs::read(path).map_err(|source| DemError::Io { path: path.to_path_buf(), source })?;
     match catch_unwind(AssertUnwindSafe(|| decode(path, &bytes))) {
         Ok(r) => r,
         Err(_) => Err(DemError::Corrupt {
@@ -59,60 +56,38 @@ pub(super) fn read_geotiff(path: &Path) -> Result<Raster, DemError> {
 fn tiff_error(path: &Path, e: TiffError, header: bool) -> DemError {
     let path = path.to_path_buf();
     match e {
-        TiffError::FormatError(
-            TiffFormatError::TiffSignatureNotFound | TiffFormatError::TiffSignatureInvalid,
-        ) => DemError::NotTiff {
-            path,
-            reason: "no TIFF signature".into(),
-        },
+        TiffError::FormatError(TiffFormatError::TiffSignatureNotFound | TiffFormatError::TiffSignatureInvalid) => {
+            DemError::NotTiff { path, reason: "no TIFF signature".into() }
+        }
         TiffError::IoError(e) if e.kind() == ErrorKind::UnexpectedEof => {
             if header {
-                DemError::NotTiff {
-                    path,
-                    reason: "file too short for a TIFF header".into(),
-                }
+                DemError::NotTiff { path, reason: "file too short for a TIFF header".into() }
             } else {
-                DemError::Corrupt {
-                    path,
-                    reason: "the file is truncated (unexpected end of file)".into(),
-                }
+                DemError::Corrupt { path, reason: "the file is truncated (unexpected end of file)".into() }
             }
         }
-        TiffError::IoError(source) => DemError::Corrupt {
-            path,
-            reason: format!("read error while decoding: {source}"),
-        },
-        TiffError::UnsupportedError(e) => DemError::UnsupportedTiff {
-            path,
-            reason: e.to_string(),
-        },
+        TiffError::IoError(source) => {
+            DemError::Corrupt { path, reason: format!("read error while decoding: {source}") }
+        }
+        TiffError::UnsupportedError(e) => DemError::UnsupportedTiff { path, reason: e.to_string() },
         TiffError::LimitsExceeded => DemError::Corrupt {
             path,
-            reason:
-                "the image claims more than 4 GiB of samples (or a huge tag); \
+            reason: "the image claims more than 4 GiB of samples (or a huge tag); \
                      such a DEM is not supported in one piece: split it with gdal_translate -srcwin"
-                    .into(),
+                .into(),
         },
-        other => DemError::Corrupt {
-            path,
-            reason: other.to_string(),
-        },
+        other => DemError::Corrupt { path, reason: other.to_string() },
     }
 }
 
 /// Decodes the bytes of a GeoTIFF file.
 fn decode(path: &Path, bytes: &[u8]) -> Result<Raster, DemError> {
     let err = |e: TiffError| tiff_error(path, e, false);
-    let mut dec = Decoder::new(Cursor::new(bytes))
-        .map_err(|e| tiff_error(path, e, true))?
-        .with_limits(limits());
+    let mut dec = Decoder::new(Cursor::new(bytes)).map_err(|e| tiff_error(path, e, true))?.with_limits(limits());
     let (w, h) = dec.dimensions().map_err(err)?;
     let (width, height) = (w as usize, h as usize);
     if width == 0 || height == 0 {
-        return Err(DemError::Corrupt {
-            path: path.to_path_buf(),
-            reason: format!("empty image ({width}x{height})"),
-        });
+        return Err(DemError::Corrupt { path: path.to_path_buf(), reason: format!("empty image ({width}x{height})") });
     }
     check_sample_format(path, &mut dec)?;
 
@@ -122,39 +97,20 @@ fn decode(path: &Path, bytes: &[u8]) -> Result<Raster, DemError> {
     let crs = geo.crs(path)?;
     let nodata = read_nodata(&mut dec).map_err(err)?;
 
-    let samples_per_pixel: usize = dec
-        .find_tag_unsigned::<u16>(Tag::SamplesPerPixel)
-        .map_err(err)?
-        .unwrap_or(1)
-        .max(1) as usize;
-    let compression = dec
-        .find_tag_unsigned::<u16>(Tag::Compression)
-        .map_err(err)?
-        .unwrap_or(1);
+    let samples_per_pixel: usize =
+        dec.find_tag_unsigned::<u16>(Tag::SamplesPerPixel).map_err(err)?.unwrap_or(1).max(1) as usize;
+    let compression = dec.find_tag_unsigned::<u16>(Tag::Compression).map_err(err)?.unwrap_or(1);
     let image = if compression == COMPRESSION_LZW {
         lzw::read_lzw_band1(&mut dec, bytes, width, height).map_err(|e| match e {
             LzwFail::Tiff(e) => err(e),
-            LzwFail::Corrupt(reason) => DemError::Corrupt {
-                path: path.to_path_buf(),
-                reason,
-            },
-            LzwFail::Unsupported(reason) => DemError::UnsupportedTiff {
-                path: path.to_path_buf(),
-                reason,
-            },
+            LzwFail::Corrupt(reason) => DemError::Corrupt { path: path.to_path_buf(), reason },
+            LzwFail::Unsupported(reason) => DemError::UnsupportedTiff { path: path.to_path_buf(), reason },
         })?
     } else {
         dec.read_image().map_err(err)?
     };
     let data = to_f32(path, image, width, height, samples_per_pixel, nodata)?;
-    Ok(Raster {
-        width,
-        height,
-        data,
-        transform,
-        crs,
-        source: path.to_path_buf(),
-    })
+    Ok(Raster { width, height, data, transform, crs, source: path.to_path_buf() })
 }
 
 /// Decoder limits: room for large DEMs (up to 4 GiB of decoded samples),
@@ -169,14 +125,8 @@ fn limits() -> Limits {
 /// Rejects sample formats that are not plain integers or floats.
 fn check_sample_format(path: &Path, dec: &mut Decoder<Cursor<&[u8]>>) -> Result<(), DemError> {
     let err = |e: TiffError| tiff_error(path, e, false);
-    let bits: Vec<u16> = dec
-        .find_tag_unsigned_vec(Tag::BitsPerSample)
-        .map_err(err)?
-        .unwrap_or_else(|| vec![1]);
-    let formats: Vec<u16> = dec
-        .find_tag_unsigned_vec(Tag::SampleFormat)
-        .map_err(err)?
-        .unwrap_or_else(|| vec![1]);
+    let bits: Vec<u16> = dec.find_tag_unsigned_vec(Tag::BitsPerSample).map_err(err)?.unwrap_or_else(|| vec![1]);
+    let formats: Vec<u16> = dec.find_tag_unsigned_vec(Tag::SampleFormat).map_err(err)?.unwrap_or_else(|| vec![1]);
     let b = bits.first().copied().unwrap_or(1);
     let f = formats.first().copied().unwrap_or(1);
     let ok = match f {
@@ -227,16 +177,10 @@ impl GeoKeys {
         if dir.len() < 4 {
             return Err(DemError::Corrupt {
                 path: path.to_path_buf(),
-                reason: format!(
-                    "GeoKeyDirectoryTag has {} values, needs at least 4",
-                    dir.len()
-                ),
+                reason: format!("GeoKeyDirectoryTag has {} values, needs at least 4", dir.len()),
             });
         }
-        let mut keys = GeoKeys {
-            present: true,
-            ..GeoKeys::default()
-        };
+        let mut keys = GeoKeys { present: true, ..GeoKeys::default() };
         let n = dir[3] as usize;
         for entry in dir[4..].chunks_exact(4).take(n) {
             let (id, location, value) = (entry[0], entry[1], entry[3]);
@@ -258,16 +202,10 @@ impl GeoKeys {
 
     /// The CRS the keys describe.
     fn crs(&self, path: &Path) -> Result<Crs, DemError> {
-        let unsupported = |reason: String| DemError::UnsupportedCrs {
-            path: path.to_path_buf(),
-            reason,
-        };
+        let unsupported = |reason: String| DemError::UnsupportedCrs { path: path.to_path_buf(), reason };
         let from_epsg = |code: u16, what: &str| {
-            Crs::from_epsg(code as u32).map_err(|_| {
-                unsupported(format!(
-                    "{what} EPSG:{code} is not one of the supported CRSs"
-                ))
-            })
+            Crs::from_epsg(code as u32)
+                .map_err(|_| unsupported(format!("{what} EPSG:{code} is not one of the supported CRSs")))
         };
         if !self.present {
             return Err(unsupported(
@@ -278,25 +216,17 @@ impl GeoKeys {
         }
         // Model type 1 = projected, 2 = geographic, 3 = geocentric; when it
         // is missing, go by whichever CRS key is present.
-        let model = self
-            .model_type
-            .unwrap_or(if self.projected.is_some() { 1 } else { 2 });
+        let model = self.model_type.unwrap_or(if self.projected.is_some() { 1 } else { 2 });
         match model {
             1 => match self.projected {
                 Some(USER_DEFINED) | None => {
                     // ProjectionGeoKey 160zz / 161zz = UTM zone zz north /
                     // south, on a WGS84 or ETRS89 geographic base.
-                    let base_ok = matches!(self.geographic, Some(4326 | 4258))
-                        || matches!(self.datum, Some(6326 | 6258));
+                    let base_ok =
+                        matches!(self.geographic, Some(4326 | 4258)) || matches!(self.datum, Some(6326 | 6258));
                     match self.projection {
-                        Some(p @ 16001..=16060) if base_ok => Ok(Crs::Utm {
-                            zone: (p - 16000) as u8,
-                            north: true,
-                        }),
-                        Some(p @ 16101..=16160) if base_ok => Ok(Crs::Utm {
-                            zone: (p - 16100) as u8,
-                            north: false,
-                        }),
+                        Some(p @ 16001..=16060) if base_ok => Ok(Crs::Utm { zone: (p - 16000) as u8, north: true }),
+                        Some(p @ 16101..=16160) if base_ok => Ok(Crs::Utm { zone: (p - 16100) as u8, north: false }),
                         _ => Err(unsupported(
                             "user-defined projected CRS (ProjectedCSTypeGeoKey is user-defined \
                              or missing)"
@@ -309,12 +239,8 @@ impl GeoKeys {
             2 => match self.geographic {
                 Some(USER_DEFINED) | None => match self.datum {
                     Some(6326 | 6258) => Ok(Crs::Geographic),
-                    Some(d) => Err(unsupported(format!(
-                        "user-defined geographic CRS on datum EPSG:{d}"
-                    ))),
-                    None => Err(unsupported(
-                        "geographic CRS without GeographicTypeGeoKey or datum".into(),
-                    )),
+                    Some(d) => Err(unsupported(format!("user-defined geographic CRS on datum EPSG:{d}"))),
+                    None => Err(unsupported("geographic CRS without GeographicTypeGeoKey or datum".into())),
                 },
                 Some(code) => from_epsg(code, "geographic CRS"),
             },
@@ -325,16 +251,9 @@ impl GeoKeys {
 }
 
 /// Reads a tag as a vector of doubles, `None` if absent.
-fn f64_tag(
-    path: &Path,
-    dec: &mut Decoder<Cursor<&[u8]>>,
-    tag: Tag,
-) -> Result<Option<Vec<f64>>, DemError> {
+fn f64_tag(path: &Path, dec: &mut Decoder<Cursor<&[u8]>>, tag: Tag) -> Result<Option<Vec<f64>>, DemError> {
     match dec.find_tag(tag) {
-        Ok(Some(v)) => v
-            .into_f64_vec()
-            .map(Some)
-            .map_err(|e| tiff_error(path, e, false)),
+        Ok(Some(v)) => v.into_f64_vec().map(Some).map_err(|e| tiff_error(path, e, false)),
         Ok(None) => Ok(None),
         Err(e) => Err(tiff_error(path, e, false)),
     }
@@ -347,10 +266,7 @@ fn read_transform(
     dec: &mut Decoder<Cursor<&[u8]>>,
     pixel_is_point: bool,
 ) -> Result<GeoTransform, DemError> {
-    let bad = |reason: String| DemError::UnsupportedGeoreference {
-        path: path.to_path_buf(),
-        reason,
-    };
+    let bad = |reason: String| DemError::UnsupportedGeoreference { path: path.to_path_buf(), reason };
     let scale = f64_tag(path, dec, Tag::ModelPixelScaleTag)?;
     let tie = f64_tag(path, dec, Tag::ModelTiepointTag)?;
     let matrix = f64_tag(path, dec, Tag::ModelTransformationTag)?;
@@ -370,16 +286,11 @@ fn read_transform(
         (_, _, Some(m)) => {
             return Err(DemError::Corrupt {
                 path: path.to_path_buf(),
-                reason: format!(
-                    "ModelTransformationTag has {} values instead of 16",
-                    m.len()
-                ),
+                reason: format!("ModelTransformationTag has {} values instead of 16", m.len()),
             })
         }
         (Some(_), None, None) | (None, Some(_), None) => {
-            return Err(bad(
-                "only one of ModelPixelScale and ModelTiepoint is present".into(),
-            ))
+            return Err(bad("only one of ModelPixelScale and ModelTiepoint is present".into()))
         }
         (Some(s), Some(t), None) => {
             return Err(DemError::Corrupt {
@@ -391,31 +302,18 @@ fn read_transform(
                 ),
             })
         }
-        (None, None, None) => {
-            return Err(DemError::NoGeoreference {
-                path: path.to_path_buf(),
-            })
-        }
+        (None, None, None) => return Err(DemError::NoGeoreference { path: path.to_path_buf() }),
     };
     if b != 0.0 || d != 0.0 {
-        return Err(bad(format!(
-            "the ModelTransformation is rotated or sheared (terms {b}, {d})"
-        )));
+        return Err(bad(format!("the ModelTransformation is rotated or sheared (terms {b}, {d})")));
     }
     if !(a.is_finite() && e.is_finite() && c.is_finite() && f.is_finite()) || a == 0.0 || e == 0.0 {
-        return Err(bad(format!(
-            "pixel size {a} x {e} at origin ({c}, {f}) is zero or not finite"
-        )));
+        return Err(bad(format!("pixel size {a} x {e} at origin ({c}, {f}) is zero or not finite")));
     }
     // PixelIsArea: raster point (0, 0) is the corner of pixel (0, 0), whose
     // centre is raster point (0.5, 0.5). PixelIsPoint: it is the centre.
     let half = if pixel_is_point { 0.0 } else { 0.5 };
-    Ok(GeoTransform {
-        origin_x: c + half * a,
-        origin_y: f + half * e,
-        dx: a,
-        dy: e,
-    })
+    Ok(GeoTransform { origin_x: c + half * a, origin_y: f + half * e, dx: a, dy: e })
 }
 
 /// The GDAL_NODATA value, if any (an ASCII number; "nan" allowed).
@@ -443,12 +341,7 @@ fn to_f32(
     nodata: Option<f64>,
 ) -> Result<Vec<f32>, DemError> {
     let n = width * height;
-    fn pick<T: Copy>(
-        v: &[T],
-        n: usize,
-        spp: usize,
-        f: impl Fn(T) -> f32 + Sync,
-    ) -> Option<Vec<f32>> {
+    fn pick<T: Copy>(v: &[T], n: usize, spp: usize, f: impl Fn(T) -> f32 + Sync) -> Option<Vec<f32>> {
         let stride = if v.len() == n {
             1
         } else if v.len() == n * spp {
@@ -485,24 +378,13 @@ fn to_f32(
         DecodingResult::I32(v) => pick(&v, n, spp, |x| int(x as f64)),
         DecodingResult::F16(v) => pick(&v, n, spp, |x| float(x.to_f32())),
         DecodingResult::F32(v) => pick(&v, n, spp, float),
-        DecodingResult::F64(v) => pick(&v, n, spp, |x| {
-            if x == nd || !x.is_finite() {
-                f32::NAN
-            } else {
-                x as f32
-            }
-        }),
+        DecodingResult::F64(v) => pick(&v, n, spp, |x| if x == nd || !x.is_finite() { f32::NAN } else { x as f32 }),
         DecodingResult::U64(_) | DecodingResult::I64(_) => {
-            return Err(DemError::UnsupportedSampleFormat {
-                path: path.to_path_buf(),
-                found: "64-bit integer".into(),
-            })
+            return Err(DemError::UnsupportedSampleFormat { path: path.to_path_buf(), found: "64-bit integer".into() })
         }
     };
     out.ok_or_else(|| DemError::Corrupt {
         path: path.to_path_buf(),
-        reason: format!(
-            "decoded sample count does not match {width}x{height} pixels with {spp} samples each"
-        ),
+        reason: format!("decoded sample count does not match {width}x{height} pixels with {spp} samples each"),
     })
 }

@@ -16,20 +16,11 @@ const HGT_NODATA: i16 = -32768;
 
 /// Reads an SRTM `.hgt` tile.
 pub(super) fn read_hgt(path: &Path) -> Result<Raster, DemError> {
-    let invalid = |reason: String| DemError::InvalidHgt {
-        path: path.to_path_buf(),
-        reason,
-    };
+    let invalid = |reason: String| DemError::InvalidHgt { path: path.to_path_buf(), reason };
     let (lat, lon) = parse_name(path).ok_or_else(|| {
-        invalid(format!(
-            "cannot read the SW corner from the file name {:?}",
-            path.file_name().unwrap_or_default()
-        ))
+        invalid(format!("cannot read the SW corner from the file name {:?}", path.file_name().unwrap_or_default()))
     })?;
-    let bytes = std::fs::read(path).map_err(|source| DemError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = std::fs::read(path).map_err(|source| DemError::Io { path: path.to_path_buf(), source })?;
     let n = match bytes.len() {
         l if l == 2 * 1201 * 1201 => 1201,
         l if l == 2 * 3601 * 3601 => 3601,
@@ -57,12 +48,7 @@ pub(super) fn read_hgt(path: &Path) -> Result<Raster, DemError> {
         width: n,
         height: n,
         data,
-        transform: GeoTransform {
-            origin_x: lon as f64,
-            origin_y: (lat + 1) as f64,
-            dx: step,
-            dy: -step,
-        },
+        transform: GeoTransform { origin_x: lon as f64, origin_y: (lat + 1) as f64, dx: step, dy: -step },
         crs: Crs::Geographic,
         source: path.to_path_buf(),
     })
@@ -109,10 +95,7 @@ mod tests {
     fn names() {
         assert_eq!(parse_name(Path::new("a/N42E001.hgt")), Some((42, 1)));
         assert_eq!(parse_name(Path::new("s33w071.hgt")), Some((-33, -71)));
-        assert_eq!(
-            parse_name(Path::new("N48W125.SRTMGL1.hgt")),
-            Some((48, -125))
-        );
+        assert_eq!(parse_name(Path::new("N48W125.SRTMGL1.hgt")), Some((48, -125)));
         assert_eq!(parse_name(Path::new("X42E001.hgt")), None);
         assert_eq!(parse_name(Path::new("N4aE001.hgt")), None);
         assert_eq!(parse_name(Path::new("N42E1.hgt")), None);

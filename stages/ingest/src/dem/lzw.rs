@@ -41,21 +41,11 @@ pub(super) fn read_lzw_band1(
     width: usize,
     height: usize,
 ) -> Result<DecodingResult, LzwFail> {
-    let bits: u16 = dec
-        .find_tag_unsigned_vec::<u16>(Tag::BitsPerSample)?
-        .and_then(|v| v.first().copied())
-        .unwrap_or(1);
-    let format: u16 = dec
-        .find_tag_unsigned_vec::<u16>(Tag::SampleFormat)?
-        .and_then(|v| v.first().copied())
-        .unwrap_or(1);
-    let spp = dec
-        .find_tag_unsigned::<u16>(Tag::SamplesPerPixel)?
-        .unwrap_or(1)
-        .max(1) as usize;
-    let planar = dec
-        .find_tag_unsigned::<u16>(Tag::PlanarConfiguration)?
-        .unwrap_or(1);
+    let bits: u16 = dec.find_tag_unsigned_vec::<u16>(Tag::BitsPerSample)?.and_then(|v| v.first().copied()).unwrap_or(1);
+    let format: u16 =
+        dec.find_tag_unsigned_vec::<u16>(Tag::SampleFormat)?.and_then(|v| v.first().copied()).unwrap_or(1);
+    let spp = dec.find_tag_unsigned::<u16>(Tag::SamplesPerPixel)?.unwrap_or(1).max(1) as usize;
+    let planar = dec.find_tag_unsigned::<u16>(Tag::PlanarConfiguration)?.unwrap_or(1);
     let predictor = dec.find_tag_unsigned::<u16>(Tag::Predictor)?.unwrap_or(1);
     let big_endian = matches!(dec.byte_order(), ByteOrder::BigEndian);
     let bps = match bits {
@@ -73,19 +63,14 @@ pub(super) fn read_lzw_band1(
         let c = dec.find_tag_unsigned_vec::<u64>(Tag::TileByteCounts)?;
         (tw, th, o, c)
     } else {
-        let rps = dec
-            .find_tag_unsigned::<u32>(Tag::RowsPerStrip)?
-            .map(|r| r as usize)
-            .unwrap_or(height);
+        let rps = dec.find_tag_unsigned::<u32>(Tag::RowsPerStrip)?.map(|r| r as usize).unwrap_or(height);
         let rps = if rps == 0 { height } else { rps.min(height) };
         let o = dec.find_tag_unsigned_vec::<u64>(Tag::StripOffsets)?;
         let c = dec.find_tag_unsigned_vec::<u64>(Tag::StripByteCounts)?;
         (width, rps, o, c)
     };
     let (Some(offsets), Some(counts)) = (offsets, counts) else {
-        return Err(LzwFail::Corrupt(
-            "missing strip/tile offsets or byte counts".into(),
-        ));
+        return Err(LzwFail::Corrupt("missing strip/tile offsets or byte counts".into()));
     };
     if cw == 0 || ch == 0 || cw > 1 << 24 || ch > 1 << 24 {
         return Err(LzwFail::Corrupt(format!("invalid chunk size {cw}x{ch}")));
@@ -102,15 +87,10 @@ pub(super) fn read_lzw_band1(
     }
     let row_bytes = cw * cspp * bps;
     const MAX_BYTES: usize = 4 << 30;
-    let total = width
-        .checked_mul(height)
-        .and_then(|n| n.checked_mul(bps))
-        .filter(|&n| n <= MAX_BYTES);
+    let total = width.checked_mul(height).and_then(|n| n.checked_mul(bps)).filter(|&n| n <= MAX_BYTES);
     let chunk_total = row_bytes.checked_mul(ch).filter(|&n| n <= MAX_BYTES / 4);
     let (Some(total), Some(_)) = (total, chunk_total) else {
-        return Err(LzwFail::Corrupt(format!(
-            "image {width}x{height} with {cw}x{ch} chunks is implausibly large"
-        )));
+        return Err(LzwFail::Corrupt(format!("image {width}x{height} with {cw}x{ch} chunks is implausibly large")));
     };
     let mut out = vec![0u8; total];
     let mut buf = Vec::new();
@@ -127,8 +107,7 @@ pub(super) fn read_lzw_band1(
             .ok_or_else(|| LzwFail::Corrupt(format!("chunk {k} lies outside the file")))?;
         buf.clear();
         buf.resize(row_bytes * rows, 0);
-        decode_lzw(src, &mut buf[..row_bytes * data_h])
-            .map_err(|e| LzwFail::Corrupt(format!("chunk {k}: {e}")))?;
+        decode_lzw(src, &mut buf[..row_bytes * data_h]).map_err(|e| LzwFail::Corrupt(format!("chunk {k}: {e}")))?;
         for (r, row) in buf.chunks_exact_mut(row_bytes).take(data_h).enumerate() {
             let be = match predictor {
                 1 => big_endian,
@@ -183,10 +162,7 @@ fn decode_lzw(src: &[u8], out: &mut [u8]) -> Result<(), String> {
         }
     }
     if filled < out.len() {
-        return Err(format!(
-            "LZW data ends after {filled} of {} bytes (truncated file?)",
-            out.len()
-        ));
+        return Err(format!("LZW data ends after {filled} of {} bytes (truncated file?)", out.len()));
     }
     Ok(())
 }
@@ -249,9 +225,7 @@ fn typed(b: Vec<u8>, format: u16, bits: u16) -> Result<DecodingResult, LzwFail> 
     macro_rules! conv {
         ($t:ty, $n:expr, $variant:ident) => {
             DecodingResult::$variant(
-                b.chunks_exact($n)
-                    .map(|c| <$t>::from_ne_bytes(c.try_into().unwrap_or([0; $n])))
-                    .collect(),
+                b.chunks_exact($n).map(|c| <$t>::from_ne_bytes(c.try_into().unwrap_or([0; $n]))).collect(),
             )
         };
     }
@@ -265,9 +239,7 @@ fn typed(b: Vec<u8>, format: u16, bits: u16) -> Result<DecodingResult, LzwFail> 
         (3, 32) => conv!(f32, 4, F32),
         (3, 64) => conv!(f64, 8, F64),
         (f, b) => {
-            return Err(LzwFail::Unsupported(format!(
-                "SampleFormat {f} with {b} bits per sample in an LZW file"
-            )))
+            return Err(LzwFail::Unsupported(format!("SampleFormat {f} with {b} bits per sample in an LZW file")))
         }
     })
 }
@@ -297,10 +269,7 @@ mod tests {
         for spp in [1, 2, 3] {
             let mut row = fp_encode(&values, spp);
             floating_point(&mut row, 4, spp);
-            let got: Vec<f32> = row
-                .chunks_exact(4)
-                .map(|c| f32::from_be_bytes([c[0], c[1], c[2], c[3]]))
-                .collect();
+            let got: Vec<f32> = row.chunks_exact(4).map(|c| f32::from_be_bytes([c[0], c[1], c[2], c[3]])).collect();
             assert_eq!(got, values, "spp {spp}");
         }
     }
@@ -314,20 +283,12 @@ mod tests {
             enc[i] = enc[i].wrapping_sub(enc[i - 2]);
         }
         for be in [false, true] {
-            let mut row: Vec<u8> = enc
-                .iter()
-                .flat_map(|v| if be { v.to_be_bytes() } else { v.to_le_bytes() })
-                .collect();
+            let mut row: Vec<u8> =
+                enc.iter().flat_map(|v| if be { v.to_be_bytes() } else { v.to_le_bytes() }).collect();
             horizontal(&mut row, 2, 2, be);
             let got: Vec<u16> = row
                 .chunks_exact(2)
-                .map(|c| {
-                    if be {
-                        u16::from_be_bytes([c[0], c[1]])
-                    } else {
-                        u16::from_le_bytes([c[0], c[1]])
-                    }
-                })
+                .map(|c| if be { u16::from_be_bytes([c[0], c[1]]) } else { u16::from_le_bytes([c[0], c[1]]) })
                 .collect();
             assert_eq!(got, values);
         }
@@ -336,9 +297,7 @@ mod tests {
     #[test]
     fn lzw_round_trip_and_truncation() {
         let data: Vec<u8> = (0..5000u32).map(|i| (i * i % 251) as u8).collect();
-        let enc = weezl::encode::Encoder::with_tiff_size_switch(BitOrder::Msb, 8)
-            .encode(&data)
-            .unwrap();
+        let enc = weezl::encode::Encoder::with_tiff_size_switch(BitOrder::Msb, 8).encode(&data).unwrap();
         let mut out = vec![0u8; data.len()];
         decode_lzw(&enc, &mut out).unwrap();
         assert_eq!(out, data);

@@ -132,10 +132,8 @@ impl Raster {
     /// `[minx, miny, maxx, maxy]` of the pixel centres.
     pub fn bounds(&self) -> [f64; 4] {
         let (x0, y0) = self.transform.pixel_center(0.0, 0.0);
-        let (x1, y1) = self.transform.pixel_center(
-            self.width.saturating_sub(1) as f64,
-            self.height.saturating_sub(1) as f64,
-        );
+        let (x1, y1) =
+            self.transform.pixel_center(self.width.saturating_sub(1) as f64, self.height.saturating_sub(1) as f64);
         [x0.min(x1), y0.min(y1), x0.max(x1), y0.max(y1)]
     }
 
@@ -146,13 +144,10 @@ impl Raster {
 
     /// Smallest and largest valid value; `None` if every pixel is nodata.
     pub fn min_max(&self) -> Option<(f32, f32)> {
-        self.data
-            .iter()
-            .filter(|v| !v.is_nan())
-            .fold(None, |acc, &v| match acc {
-                None => Some((v, v)),
-                Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
-            })
+        self.data.iter().filter(|v| !v.is_nan()).fold(None, |acc, &v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
     }
 }
 
@@ -309,11 +304,7 @@ pub enum DemError {
 ///
 /// Nodata samples become `f32::NAN`.
 pub fn read_dem(path: &Path) -> Result<Raster, DemError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     match ext.as_str() {
         "tif" | "tiff" | "gtiff" => geotiff::read_geotiff(path),
         "hgt" => hgt::read_hgt(path),
@@ -328,10 +319,7 @@ fn read_other(path: &Path, _ext: String) -> Result<Raster, DemError> {
 
 #[cfg(not(feature = "gdal"))]
 fn read_other(path: &Path, extension: String) -> Result<Raster, DemError> {
-    Err(DemError::UnsupportedFormat {
-        path: path.to_path_buf(),
-        extension,
-    })
+    Err(DemError::UnsupportedFormat { path: path.to_path_buf(), extension })
 }
 
 /// Approximate ground distance of one pixel step, in metres: the geometric
@@ -368,16 +356,8 @@ mod tests {
             width: 3,
             height: 2,
             data: vec![0.0, 10.0, f32::NAN, 20.0, 30.0, 40.0],
-            transform: GeoTransform {
-                origin_x: 100.0,
-                origin_y: 50.0,
-                dx: 10.0,
-                dy: -10.0,
-            },
-            crs: Crs::Utm {
-                zone: 31,
-                north: true,
-            },
+            transform: GeoTransform { origin_x: 100.0, origin_y: 50.0, dx: 10.0, dy: -10.0 },
+            crs: Crs::Utm { zone: 31, north: true },
             source: PathBuf::from("tiny"),
         }
     }
@@ -402,12 +382,7 @@ mod tests {
     fn spacing_geographic() {
         let mut r = tiny();
         r.crs = Crs::Geographic;
-        r.transform = GeoTransform {
-            origin_x: 1.0,
-            origin_y: 42.5,
-            dx: 1.0 / 1200.0,
-            dy: -1.0 / 1200.0,
-        };
+        r.transform = GeoTransform { origin_x: 1.0, origin_y: 42.5, dx: 1.0 / 1200.0, dy: -1.0 / 1200.0 };
         let s = native_spacing_m(&r);
         // ~68.4 m east-west and ~92.6 m north-south at 42.5 N.
         assert!((s - (68.4f64 * 92.6).sqrt()).abs() < 0.5, "{s}");

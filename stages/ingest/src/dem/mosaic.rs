@@ -49,20 +49,14 @@ pub fn mosaic(rasters: Vec<Raster>) -> Result<Raster, DemError> {
     let mut offsets = vec![(0i64, 0i64)];
     for r in &rest {
         if r.crs != first.crs {
-            return Err(mismatch(
-                r,
-                format!("different CRSs ({} and {})", first.crs, r.crs),
-            ));
+            return Err(mismatch(r, format!("different CRSs ({} and {})", first.crs, r.crs)));
         }
         let t = r.transform;
         let same = |a: f64, b: f64| (a - b).abs() <= SPACING_TOL * a.abs().max(b.abs());
         if !same(t.dx, t0.dx) || !same(t.dy, t0.dy) {
             return Err(mismatch(
                 r,
-                format!(
-                    "different pixel spacings ({} x {} and {} x {})",
-                    t0.dx, t0.dy, t.dx, t.dy
-                ),
+                format!("different pixel spacings ({} x {} and {} x {})", t0.dx, t0.dy, t.dx, t.dy),
             ));
         }
         let fc = (t.origin_x - t0.origin_x) / t0.dx;
@@ -85,26 +79,13 @@ pub fn mosaic(rasters: Vec<Raster>) -> Result<Raster, DemError> {
     let all: Vec<&Raster> = std::iter::once(&first).chain(rest.iter()).collect();
     let min_c = offsets.iter().map(|o| o.0).min().unwrap_or(0);
     let min_r = offsets.iter().map(|o| o.1).min().unwrap_or(0);
-    let max_c = all
-        .iter()
-        .zip(&offsets)
-        .map(|(r, o)| o.0 + r.width as i64)
-        .max()
-        .unwrap_or(0);
-    let max_r = all
-        .iter()
-        .zip(&offsets)
-        .map(|(r, o)| o.1 + r.height as i64)
-        .max()
-        .unwrap_or(0);
+    let max_c = all.iter().zip(&offsets).map(|(r, o)| o.0 + r.width as i64).max().unwrap_or(0);
+    let max_r = all.iter().zip(&offsets).map(|(r, o)| o.1 + r.height as i64).max().unwrap_or(0);
     let width = (max_c - min_c) as usize;
     let height = (max_r - min_r) as usize;
     let cells = width.checked_mul(height).filter(|&n| n <= 1 << 32);
     let Some(cells) = cells else {
-        return Err(mismatch(
-            &rest[0],
-            format!("the union extent would be {width}x{height} pixels, too large"),
-        ));
+        return Err(mismatch(&rest[0], format!("the union extent would be {width}x{height} pixels, too large")));
     };
     // Exact origin coordinates from the rasters that define the edges.
     let ix = offsets.iter().position(|o| o.0 == min_c).unwrap_or(0);
@@ -130,12 +111,5 @@ pub fn mosaic(rasters: Vec<Raster>) -> Result<Raster, DemError> {
             }
         }
     }
-    Ok(Raster {
-        width,
-        height,
-        data,
-        transform,
-        crs: first.crs,
-        source: first.source.clone(),
-    })
+    Ok(Raster { width, height, data, transform, crs: first.crs, source: first.source.clone() })
 }

@@ -13,15 +13,7 @@ use crate::proj::Crs;
 /// CRS, and sampled with [`Raster::sample_bilinear`]; pixels outside the
 /// source or next to its nodata are NaN. Rows are computed in parallel with
 /// rayon. The result's `source` is the input's.
-pub fn resample(
-    r: &Raster,
-    target: Crs,
-    origin_x: f64,
-    origin_y: f64,
-    dx: f64,
-    nx: usize,
-    ny: usize,
-) -> Raster {
+pub fn resample(r: &Raster, target: Crs, origin_x: f64, origin_y: f64, dx: f64, nx: usize, ny: usize) -> Raster {
     let mut data = vec![f32::NAN; nx * ny];
     if nx > 0 {
         let same = target == r.crs;
@@ -45,12 +37,7 @@ pub fn resample(
         width: nx,
         height: ny,
         data,
-        transform: GeoTransform {
-            origin_x,
-            origin_y,
-            dx,
-            dy: -dx,
-        },
+        transform: GeoTransform { origin_x, origin_y, dx, dy: -dx },
         crs: target,
         source: r.source.clone(),
     }

@@ -43,16 +43,10 @@ pub fn fill_voids(r: &mut Raster) -> usize {
     if w == 0 || h == 0 || w * h > u32::MAX as usize {
         return 0;
     }
-    let mut state: Vec<u8> = r
-        .data
-        .iter()
-        .map(|v| if v.is_nan() { VOID } else { VALID })
-        .collect();
+    let mut state: Vec<u8> = r.data.iter().map(|v| if v.is_nan() { VOID } else { VALID }).collect();
     let mut stack: Vec<u32> = Vec::new();
     // 1. Everything 4-connected to a border void is outside.
-    let border = (0..w)
-        .flat_map(|c| [c, (h - 1) * w + c])
-        .chain((0..h).flat_map(|row| [row * w, row * w + w - 1]));
+    let border = (0..w).flat_map(|c| [c, (h - 1) * w + c]).chain((0..h).flat_map(|row| [row * w, row * w + w - 1]));
     for i in border {
         if state[i] == VOID {
             state[i] = OUTSIDE;
@@ -98,9 +92,7 @@ pub fn fill_voids(r: &mut Raster) -> usize {
     let filled: Vec<Vec<f32>> = voids
         .par_iter()
         .map(|v| {
-            let stride = (v.pixels.len() * v.boundary.len())
-                .div_ceil(WORK_PER_VOID)
-                .max(1);
+            let stride = (v.pixels.len() * v.boundary.len()).div_ceil(WORK_PER_VOID).max(1);
             let pts: Vec<(f64, f64, f64)> = v
                 .boundary
                 .iter()
@@ -138,14 +130,7 @@ pub fn fill_voids(r: &mut Raster) -> usize {
 
 /// Depth-first flood over 4-neighbours in state [`VOID`], marking them
 /// `mark` and reporting each newly marked pixel to `visit`.
-fn flood(
-    state: &mut [u8],
-    w: usize,
-    h: usize,
-    stack: &mut Vec<u32>,
-    mark: u8,
-    mut visit: impl FnMut(u32),
-) {
+fn flood(state: &mut [u8], w: usize, h: usize, stack: &mut Vec<u32>, mark: u8, mut visit: impl FnMut(u32)) {
     while let Some(p) = stack.pop() {
         let p = p as usize;
         let (c, row) = (p % w, p / w);
@@ -182,12 +167,7 @@ mod tests {
             width: w,
             height: h,
             data,
-            transform: GeoTransform {
-                origin_x: 0.0,
-                origin_y: 0.0,
-                dx: 1.0,
-                dy: -1.0,
-            },
+            transform: GeoTransform { origin_x: 0.0, origin_y: 0.0, dx: 1.0, dy: -1.0 },
             crs: Crs::Geographic,
             source: "t".into(),
         }

@@ -30,21 +30,15 @@ pub fn is_area(tags: &[(&str, &str)]) -> bool {
 
 fn area_tag(k: &str, v: &str) -> bool {
     match k {
-        "building" | "building:part" | "landuse" | "leisure" | "amenity" | "water" | "place"
-        | "area:highway" => v != "no",
-        "natural" => !matches!(
-            v,
-            "coastline" | "cliff" | "ridge" | "tree_row" | "arete" | "earth_bank" | "valley" | "no"
-        ),
+        "building" | "building:part" | "landuse" | "leisure" | "amenity" | "water" | "place" | "area:highway" => {
+            v != "no"
+        }
+        "natural" => {
+            !matches!(v, "coastline" | "cliff" | "ridge" | "tree_row" | "arete" | "earth_bank" | "valley" | "no")
+        }
         "waterway" => matches!(v, "riverbank" | "dock" | "boatyard"),
-        "man_made" => !matches!(
-            v,
-            "cutline" | "embankment" | "pipeline" | "breakwater" | "groyne" | "dyke" | "no"
-        ),
-        "aeroway" => !matches!(
-            v,
-            "runway" | "taxiway" | "parking_position" | "holding_position" | "jet_bridge" | "no"
-        ),
+        "man_made" => !matches!(v, "cutline" | "embankment" | "pipeline" | "breakwater" | "groyne" | "dyke" | "no"),
+        "aeroway" => !matches!(v, "runway" | "taxiway" | "parking_position" | "holding_position" | "jet_bridge" | "no"),
         "power" => matches!(v, "plant" | "substation" | "generator"),
         _ => false,
     }

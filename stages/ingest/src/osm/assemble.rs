@@ -7,18 +7,14 @@ use rayon::prelude::*;
 
 use super::rings::{self, RingInfo};
 use super::{
-    areas::is_area, bbox_intersects, borrow_tags, Collected, Counts, ObjKind, OsmGeometry, OsmId,
-    OsmObject, RawRelation, RawWay, ReadOptions, Role, RING_GAP_TOLERANCE_DEG,
+    areas::is_area, bbox_intersects, borrow_tags, Collected, Counts, ObjKind, OsmGeometry, OsmId, OsmObject,
+    RawRelation, RawWay, ReadOptions, Role, RING_GAP_TOLERANCE_DEG,
 };
 
 /// Builds all wanted ways and relations in parallel. Output is unsorted.
 pub(crate) fn build(c: &Collected, opts: &ReadOptions) -> (Vec<OsmObject>, Counts) {
-    let mut way_ids: Vec<i64> = c
-        .ways
-        .iter()
-        .filter(|(id, w)| w.wanted && !c.suppressed.contains(id))
-        .map(|(id, _)| *id)
-        .collect();
+    let mut way_ids: Vec<i64> =
+        c.ways.iter().filter(|(id, w)| w.wanted && !c.suppressed.contains(id)).map(|(id, _)| *id).collect();
     way_ids.sort_unstable();
     let ways = way_ids.par_iter().map(|id| {
         let mut counts = Counts::default();
@@ -71,24 +67,14 @@ fn in_region(g: &OsmGeometry, bbox: &[f64; 4]) -> bool {
 
 /// A point object for a tagged node (used by the readers).
 pub(crate) fn point_object(id: i64, tags: super::Tags, c: Coord<f64>) -> OsmObject {
-    OsmObject {
-        id: OsmId {
-            kind: ObjKind::Node,
-            id,
-        },
-        tags,
-        geometry: OsmGeometry::Point(Point(c)),
-    }
+    OsmObject { id: OsmId { kind: ObjKind::Node, id }, tags, geometry: OsmGeometry::Point(Point(c)) }
 }
 
 fn build_way(id: i64, w: &RawWay, c: &Collected, counts: &mut Counts) -> Option<OsmObject> {
     let coords: Vec<Option<Coord<f64>>> = w.refs.iter().map(|r| c.nodes.get(*r)).collect();
     let missing = coords.iter().any(Option::is_none);
     let closed = w.refs.len() >= 4 && w.refs.first() == w.refs.last();
-    let oid = OsmId {
-        kind: ObjKind::Way,
-        id,
-    };
+    let oid = OsmId { kind: ObjKind::Way, id };
     if closed && is_area(&borrow_tags(&w.tags)) {
         if missing {
             counts.skip("missing nodes");
@@ -96,27 +82,15 @@ fn build_way(id: i64, w: &RawWay, c: &Collected, counts: &mut Counts) -> Option<
         }
         let ring: Vec<Coord<f64>> = coords.into_iter().flatten().collect();
         let mp = make_area(vec![(ring, false)], false, counts)?;
-        return Some(OsmObject {
-            id: oid,
-            tags: w.tags.clone(),
-            geometry: OsmGeometry::Area(mp),
-        });
+        return Some(OsmObject { id: oid, tags: w.tags.clone(), geometry: OsmGeometry::Area(mp) });
     }
     let mut line: Vec<Coord<f64>> = coords.into_iter().flatten().collect();
     line.dedup();
     if line.len() < 2 {
-        counts.skip(if missing {
-            "missing nodes"
-        } else {
-            "degenerate line"
-        });
+        counts.skip(if missing { "missing nodes" } else { "degenerate line" });
         return None;
     }
-    Some(OsmObject {
-        id: oid,
-        tags: w.tags.clone(),
-        geometry: OsmGeometry::Line(LineString(line)),
-    })
+    Some(OsmObject { id: oid, tags: w.tags.clone(), geometry: OsmGeometry::Line(LineString(line)) })
 }
 
 fn build_relation(rel: &RawRelation, c: &Collected, counts: &mut Counts) -> Option<OsmObject> {
@@ -137,19 +111,12 @@ fn build_relation(rel: &RawRelation, c: &Collected, counts: &mut Counts) -> Opti
         }
     }
     if pieces.is_empty() {
-        counts.skip(if missing_members {
-            "missing member way"
-        } else {
-            "no way members"
-        });
+        counts.skip(if missing_members { "missing member way" } else { "no way members" });
         return None;
     }
     let joined = rings::join_by_id(&pieces);
     let locate = |(ids, parts): &(Vec<i64>, Vec<usize>)| -> Option<(Vec<Coord<f64>>, bool)> {
-        let coords = ids
-            .iter()
-            .map(|r| c.nodes.get(*r))
-            .collect::<Option<Vec<_>>>()?;
+        let coords = ids.iter().map(|r| c.nodes.get(*r)).collect::<Option<Vec<_>>>()?;
         Some((coords, parts.iter().all(|&p| inner[p])))
     };
     let mut closed: Vec<(Vec<Coord<f64>>, bool)> = Vec::new();
@@ -207,10 +174,7 @@ fn build_relation(rel: &RawRelation, c: &Collected, counts: &mut Counts) -> Opti
         counts.repair("dropped ring with missing nodes");
     }
     Some(OsmObject {
-        id: OsmId {
-            kind: ObjKind::Relation,
-            id: rel.id,
-        },
+        id: OsmId { kind: ObjKind::Relation, id: rel.id },
         tags: rel.tags.clone(),
         geometry: OsmGeometry::Area(mp),
     })
@@ -226,8 +190,7 @@ fn ring_ok(r: &[Coord<f64>]) -> bool {
     let Some(b) = r.iter().copied().find(|p| *p != a) else {
         return false;
     };
-    r.iter()
-        .any(|p| (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) != 0.0)
+    r.iter().any(|p| (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) != 0.0)
 }
 
 /// Turns closed rings (any orientation, any order) into a valid multipolygon:
@@ -256,11 +219,7 @@ pub(crate) fn make_area(
     }
     if drop_orphan_inner && flags.iter().any(|f| *f) {
         let nest = rings::nesting(&infos);
-        let keep: Vec<bool> = nest
-            .iter()
-            .zip(&flags)
-            .map(|((depth, _), f)| !(*f && *depth == 0))
-            .collect();
+        let keep: Vec<bool> = nest.iter().zip(&flags).map(|((depth, _), f)| !(*f && *depth == 0)).collect();
         let mut k = keep.iter();
         infos.retain(|_| *k.next().unwrap_or(&true));
         for _ in 0..keep.iter().filter(|k| !**k).count() {
@@ -298,19 +257,14 @@ pub(crate) fn make_area(
             }
         }
     }
-    let mut taken: Vec<Option<Vec<Coord<f64>>>> = infos
-        .iter_mut()
-        .map(|r| Some(std::mem::take(&mut r.coords)))
-        .collect();
+    let mut taken: Vec<Option<Vec<Coord<f64>>>> =
+        infos.iter_mut().map(|r| Some(std::mem::take(&mut r.coords))).collect();
     let polys: Vec<Polygon<f64>> = shells
         .iter()
         .zip(&holes)
         .map(|(&s, hs)| {
             let ext = LineString(taken[s].take().unwrap_or_default());
-            let ints = hs
-                .iter()
-                .map(|&h| LineString(taken[h].take().unwrap_or_default()))
-                .collect();
+            let ints = hs.iter().map(|&h| LineString(taken[h].take().unwrap_or_default())).collect();
             Polygon::new(ext, ints)
         })
         .collect();
@@ -338,13 +292,7 @@ mod tests {
     }
 
     fn square(x0: f64, y0: f64, s: f64) -> Vec<Coord<f64>> {
-        vec![
-            c(x0, y0),
-            c(x0 + s, y0),
-            c(x0 + s, y0 + s),
-            c(x0, y0 + s),
-            c(x0, y0),
-        ]
+        vec![c(x0, y0), c(x0 + s, y0), c(x0 + s, y0 + s), c(x0, y0 + s), c(x0, y0)]
     }
 
     #[test]
@@ -352,11 +300,7 @@ mod tests {
         let mut counts = Counts::default();
         let mut inner = square(1.0, 1.0, 8.0);
         inner.reverse();
-        let rings = vec![
-            (square(3.0, 3.0, 4.0), false),
-            (inner, false),
-            (square(0.0, 0.0, 10.0), false),
-        ];
+        let rings = vec![(square(3.0, 3.0, 4.0), false), (inner, false), (square(0.0, 0.0, 10.0), false)];
         let mp = make_area(rings, false, &mut counts).unwrap();
         assert_eq!(mp.0.len(), 2);
         assert!((mp.unsigned_area() - (100.0 - 64.0 + 16.0)).abs() < 1e-9);
@@ -367,13 +311,7 @@ mod tests {
     #[test]
     fn bow_tie() {
         let mut counts = Counts::default();
-        let r = vec![
-            c(0.0, 0.0),
-            c(2.0, 2.0),
-            c(2.0, 0.0),
-            c(0.0, 2.0),
-            c(0.0, 0.0),
-        ];
+        let r = vec![c(0.0, 0.0), c(2.0, 2.0), c(2.0, 0.0), c(0.0, 2.0), c(0.0, 0.0)];
         let mp = make_area(vec![(r, false)], false, &mut counts).unwrap();
         assert_eq!(mp.0.len(), 2);
         assert!((mp.unsigned_area() - 2.0).abs() < 1e-9);

@@ -121,10 +121,7 @@ impl OsmObject {
     /// The value of tag `key`, if the object has it.
     pub fn tag(&self, key: &str) -> Option<&str> {
         let start = self.tags.partition_point(|(k, _)| k.as_str() < key);
-        self.tags
-            .get(start)
-            .filter(|(k, _)| k == key)
-            .map(|(_, v)| v.as_str())
+        self.tags.get(start).filter(|(k, _)| k == key).map(|(_, v)| v.as_str())
     }
 }
 
@@ -151,20 +148,13 @@ fn accept_all(_: &[(&str, &str)]) -> bool {
 impl Default for ReadOptions<'static> {
     /// The whole world, every tagged way and relation, no points.
     fn default() -> Self {
-        ReadOptions {
-            bbox: [-180.0, -90.0, 180.0, 90.0],
-            wanted: &accept_all,
-            points: false,
-        }
+        ReadOptions { bbox: [-180.0, -90.0, 180.0, 90.0], wanted: &accept_all, points: false }
     }
 }
 
 impl fmt::Debug for ReadOptions<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("ReadOptions")
-            .field("bbox", &self.bbox)
-            .field("points", &self.points)
-            .finish_non_exhaustive()
+        f.debug_struct("ReadOptions").field("bbox", &self.bbox).field("points", &self.points).finish_non_exhaustive()
     }
 }
 
@@ -254,10 +244,7 @@ pub enum OsmError {
 /// the extension) and returns the wanted objects, sorted by [`OsmId`], with
 /// statistics. See the [module documentation](self) for the rules.
 pub fn read_osm(path: &Path, opts: &ReadOptions) -> Result<(Vec<OsmObject>, OsmStats), OsmError> {
-    let io_err = |source| OsmError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
+    let io_err = |source| OsmError::Io { path: path.to_path_buf(), source };
     let mut head = [0u8; 64];
     let n = {
         use std::io::Read;
@@ -274,10 +261,7 @@ pub fn read_osm(path: &Path, opts: &ReadOptions) -> Result<(Vec<OsmObject>, OsmS
         n
     };
     let head = &head[..n];
-    let name = path
-        .file_name()
-        .map(|s| s.to_string_lossy().to_ascii_lowercase())
-        .unwrap_or_default();
+    let name = path.file_name().map(|s| s.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
     let text = String::from_utf8_lossy(head);
     let trimmed = text.trim_start_matches('\u{feff}').trim_start();
     let collected = if head.starts_with(&[0x1f, 0x8b]) {
@@ -296,10 +280,7 @@ pub fn read_osm(path: &Path, opts: &ReadOptions) -> Result<(Vec<OsmObject>, OsmS
         } else {
             format!("it starts with bytes {:02x?}", &head[..head.len().min(8)])
         };
-        return Err(OsmError::UnknownFormat {
-            path: path.to_path_buf(),
-            detail,
-        });
+        return Err(OsmError::UnknownFormat { path: path.to_path_buf(), detail });
     };
     Ok(collected.finish(opts))
 }
@@ -312,10 +293,7 @@ pub(crate) type Tags = Vec<(String, String)>;
 
 /// Converts borrowed tags into owned tags sorted by key.
 pub(crate) fn own_tags(tags: &[(&str, &str)]) -> Tags {
-    let mut t: Tags = tags
-        .iter()
-        .map(|(k, v)| ((*k).to_string(), (*v).to_string()))
-        .collect();
+    let mut t: Tags = tags.iter().map(|(k, v)| ((*k).to_string(), (*v).to_string())).collect();
     t.sort_by(|a, b| a.0.cmp(&b.0));
     t
 }
@@ -398,13 +376,7 @@ pub(crate) struct NodeIndex {
 impl NodeIndex {
     /// An index for exactly these (sorted, deduplicated) ids, all missing.
     pub(crate) fn for_ids(ids: Vec<i64>) -> Self {
-        let coords = vec![
-            geo_types::Coord {
-                x: f64::NAN,
-                y: f64::NAN
-            };
-            ids.len()
-        ];
+        let coords = vec![geo_types::Coord { x: f64::NAN, y: f64::NAN }; ids.len()];
         NodeIndex { ids, coords }
     }
 
@@ -518,12 +490,7 @@ impl Collected {
                     continue;
                 }
                 if let Some(w) = ways.get(id) {
-                    let own: Tags = w
-                        .tags
-                        .iter()
-                        .filter(|(k, _)| !is_bookkeeping(k))
-                        .cloned()
-                        .collect();
+                    let own: Tags = w.tags.iter().filter(|(k, _)| !is_bookkeeping(k)).cloned().collect();
                     if own == common {
                         suppressed.insert(*id);
                     }
@@ -559,11 +526,7 @@ impl Collected {
     fn finish(self, opts: &ReadOptions) -> (Vec<OsmObject>, OsmStats) {
         let t0 = std::time::Instant::now();
         let (mut objects, counts) = assemble::build(&self, opts);
-        tracing::debug!(
-            "assembled {} objects in {:.1} ms",
-            objects.len(),
-            t0.elapsed().as_secs_f64() * 1e3
-        );
+        tracing::debug!("assembled {} objects in {:.1} ms", objects.len(), t0.elapsed().as_secs_f64() * 1e3);
         let mut stats = self.stats;
         stats.merge_counts(&counts);
         objects.extend(self.points);

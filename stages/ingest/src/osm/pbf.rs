@@ -24,8 +24,8 @@ use rayon::prelude::*;
 
 use super::assemble::point_object;
 use super::{
-    classify_relation, own_tags, valid_lon_lat, way_wanted, Collected, NodeIndex, OsmError,
-    RawRelation, RawWay, ReadOptions, Role,
+    classify_relation, own_tags, valid_lon_lat, way_wanted, Collected, NodeIndex, OsmError, RawRelation, RawWay,
+    ReadOptions, Role,
 };
 
 /// Counts the bytes the blob reader has consumed, for error offsets.
@@ -55,21 +55,10 @@ struct Blobs {
 
 impl Blobs {
     fn open(path: &Path) -> Result<Self, OsmError> {
-        let file = File::open(path).map_err(|source| OsmError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let file = File::open(path).map_err(|source| OsmError::Io { path: path.to_path_buf(), source })?;
         let pos = Arc::new(AtomicU64::new(0));
-        let reader = Counting {
-            inner: BufReader::with_capacity(1 << 16, file),
-            pos: pos.clone(),
-        };
-        Ok(Blobs {
-            inner: BlobReader::new(reader),
-            pos,
-            index: 0,
-            done: false,
-        })
+        let reader = Counting { inner: BufReader::with_capacity(1 << 16, file), pos: pos.clone() };
+        Ok(Blobs { inner: BlobReader::new(reader), pos, index: 0, done: false })
     }
 }
 
@@ -95,11 +84,7 @@ impl Iterator for Blobs {
 }
 
 fn pbf_err(path: &Path, offset: u64, detail: impl Into<String>) -> OsmError {
-    OsmError::Pbf {
-        path: path.to_path_buf(),
-        offset,
-        detail: detail.into(),
-    }
+    OsmError::Pbf { path: path.to_path_buf(), offset, detail: detail.into() }
 }
 
 /// Runs `f` on the data blocks of the blobs for which `select(index)` holds,
@@ -179,8 +164,7 @@ fn pass1_block(block: &PrimitiveBlock, opts: &ReadOptions) -> Pass1 {
         if opts.points && !tags.is_empty() && valid_lon_lat(lon, lat) && (opts.wanted)(&tags) {
             let [x0, y0, x1, y1] = opts.bbox;
             if lon >= x0 && lon <= x1 && lat >= y0 && lat <= y1 {
-                p.points
-                    .push((id, own_tags(&tags), Coord { x: lon, y: lat }));
+                p.points.push((id, own_tags(&tags), Coord { x: lon, y: lat }));
             } else {
                 p.points_outside += 1;
             }
@@ -189,19 +173,11 @@ fn pass1_block(block: &PrimitiveBlock, opts: &ReadOptions) -> Pass1 {
     for el in block.elements() {
         match el {
             Element::DenseNode(n) => {
-                let tags = if opts.points {
-                    sorted_tags(n.tags())
-                } else {
-                    Vec::new()
-                };
+                let tags = if opts.points { sorted_tags(n.tags()) } else { Vec::new() };
                 node(&mut p, n.id(), n.lon(), n.lat(), tags);
             }
             Element::Node(n) => {
-                let tags = if opts.points {
-                    sorted_tags(n.tags())
-                } else {
-                    Vec::new()
-                };
+                let tags = if opts.points { sorted_tags(n.tags()) } else { Vec::new() };
                 node(&mut p, n.id(), n.lon(), n.lat(), tags);
             }
             Element::Way(w) => {
@@ -209,11 +185,7 @@ fn pass1_block(block: &PrimitiveBlock, opts: &ReadOptions) -> Pass1 {
                 widen(&mut p.way_range, w.id());
                 let tags = sorted_tags(w.tags());
                 if way_wanted(&tags, opts.wanted) {
-                    let raw = RawWay {
-                        refs: w.refs().collect(),
-                        tags: own_tags(&tags),
-                        wanted: true,
-                    };
+                    let raw = RawWay { refs: w.refs().collect(), tags: own_tags(&tags), wanted: true };
                     p.wanted_ways.push((w.id(), raw));
                 }
             }
@@ -226,12 +198,7 @@ fn pass1_block(block: &PrimitiveBlock, opts: &ReadOptions) -> Pass1 {
                         .filter(|m| m.member_type == RelMemberType::Way)
                         .map(|m| (m.member_id, Role::parse(m.role().unwrap_or(""))))
                         .collect();
-                    p.relation_list.push(RawRelation {
-                        id: r.id(),
-                        tags: own_tags(&tags),
-                        members,
-                        old_style,
-                    });
+                    p.relation_list.push(RawRelation { id: r.id(), tags: own_tags(&tags), members, old_style });
                 }
             }
         }
@@ -267,11 +234,7 @@ pub(crate) fn read(path: &Path, opts: &ReadOptions) -> Result<Collected, OsmErro
         }
         c.ways.extend(p.wanted_ways);
         c.relations.extend(p.relation_list);
-        c.points.extend(
-            p.points
-                .into_iter()
-                .map(|(id, t, at)| point_object(id, t, at)),
-        );
+        c.points.extend(p.points.into_iter().map(|(id, t, at)| point_object(id, t, at)));
     }
     c.relations.sort_by_key(|r| r.id);
     tracing::debug!(
@@ -292,11 +255,8 @@ pub(crate) fn read(path: &Path, opts: &ReadOptions) -> Result<Collected, OsmErro
     missing.sort_unstable();
     missing.dedup();
     if !missing.is_empty() {
-        let wanted_blobs: Vec<usize> = way_ranges
-            .iter()
-            .filter(|(_, (lo, hi))| in_sorted(&missing, *lo, *hi))
-            .map(|(i, _)| *i)
-            .collect();
+        let wanted_blobs: Vec<usize> =
+            way_ranges.iter().filter(|(_, (lo, hi))| in_sorted(&missing, *lo, *hi)).map(|(i, _)| *i).collect();
         let missing = &missing;
         let found = pass(
             path,
@@ -307,11 +267,7 @@ pub(crate) fn read(path: &Path, opts: &ReadOptions) -> Result<Collected, OsmErro
                     if let Element::Way(w) = el {
                         if missing.binary_search(&w.id()).is_ok() {
                             let tags = sorted_tags(w.tags());
-                            let raw = RawWay {
-                                refs: w.refs().collect(),
-                                tags: own_tags(&tags),
-                                wanted: false,
-                            };
+                            let raw = RawWay { refs: w.refs().collect(), tags: own_tags(&tags), wanted: false };
                             v.push((w.id(), raw));
                         }
                     }
@@ -335,11 +291,8 @@ pub(crate) fn read(path: &Path, opts: &ReadOptions) -> Result<Collected, OsmErro
 
     // Pass 3: locations of the needed nodes.
     let mut index = NodeIndex::for_ids(c.needed_node_ids());
-    let node_blobs: Vec<usize> = node_ranges
-        .iter()
-        .filter(|(_, (lo, hi))| index.any_in_range(*lo, *hi))
-        .map(|(i, _)| *i)
-        .collect();
+    let node_blobs: Vec<usize> =
+        node_ranges.iter().filter(|(_, (lo, hi))| index.any_in_range(*lo, *hi)).map(|(i, _)| *i).collect();
     if !node_blobs.is_empty() {
         let idx = &index;
         let found = pass(

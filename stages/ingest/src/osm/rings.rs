@@ -170,9 +170,7 @@ pub(crate) fn close_gaps(open: &mut Vec<FlaggedChain>, tol: f64) -> (Vec<Flagged
 /// Twice the signed area (shoelace) of a closed ring; positive when
 /// counter-clockwise.
 pub(crate) fn signed_area2(ring: &[Coord<f64>]) -> f64 {
-    ring.windows(2)
-        .map(|w| w[0].x * w[1].y - w[1].x * w[0].y)
-        .sum()
+    ring.windows(2).map(|w| w[0].x * w[1].y - w[1].x * w[0].y).sum()
 }
 
 /// Where a point lies relative to a closed ring.
@@ -189,12 +187,7 @@ pub(crate) fn side(p: Coord<f64>, ring: &[Coord<f64>]) -> Side {
     for w in ring.windows(2) {
         let (a, b) = (w[0], w[1]);
         let cross = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
-        if cross == 0.0
-            && p.x >= a.x.min(b.x)
-            && p.x <= a.x.max(b.x)
-            && p.y >= a.y.min(b.y)
-            && p.y <= a.y.max(b.y)
-        {
+        if cross == 0.0 && p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y) {
             return Side::Boundary;
         }
         if (a.y > p.y) != (b.y > p.y) {
@@ -230,12 +223,7 @@ impl RingInfo {
             max.x = max.x.max(c.x);
             max.y = max.y.max(c.y);
         }
-        RingInfo {
-            coords,
-            area,
-            min,
-            max,
-        }
+        RingInfo { coords, area, min, max }
     }
 
     /// Whether this ring contains ring `other` (decided by the first vertex
@@ -249,10 +237,7 @@ impl RingInfo {
         {
             return false;
         }
-        let mids = other.coords.windows(2).map(|w| Coord {
-            x: (w[0].x + w[1].x) / 2.0,
-            y: (w[0].y + w[1].y) / 2.0,
-        });
+        let mids = other.coords.windows(2).map(|w| Coord { x: (w[0].x + w[1].x) / 2.0, y: (w[0].y + w[1].y) / 2.0 });
         for p in other.coords.iter().copied().chain(mids) {
             match side(p, &self.coords) {
                 Side::Inside => return true,
@@ -331,13 +316,7 @@ mod tests {
     #[test]
     fn point_in_ring() {
         let c = |x, y| Coord { x, y };
-        let sq = [
-            c(0.0, 0.0),
-            c(2.0, 0.0),
-            c(2.0, 2.0),
-            c(0.0, 2.0),
-            c(0.0, 0.0),
-        ];
+        let sq = [c(0.0, 0.0), c(2.0, 0.0), c(2.0, 2.0), c(0.0, 2.0), c(0.0, 0.0)];
         assert_eq!(side(c(1.0, 1.0), &sq), Side::Inside);
         assert_eq!(side(c(3.0, 1.0), &sq), Side::Outside);
         assert_eq!(side(c(2.0, 1.0), &sq), Side::Boundary);

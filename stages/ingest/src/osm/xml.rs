@@ -12,28 +12,16 @@ use quick_xml::Reader;
 
 use super::assemble::point_object;
 use super::{
-    borrow_tags, classify_relation, own_tags, valid_lon_lat, way_wanted, Collected, NodeIndex,
-    OsmError, RawRelation, RawWay, ReadOptions, Role, Tags,
+    borrow_tags, classify_relation, own_tags, valid_lon_lat, way_wanted, Collected, NodeIndex, OsmError, RawRelation,
+    RawWay, ReadOptions, Role, Tags,
 };
 
 /// The element being read.
 enum Current {
     None,
-    Node {
-        id: i64,
-        at: Option<Coord<f64>>,
-        tags: Vec<(String, String)>,
-    },
-    Way {
-        id: i64,
-        refs: Vec<i64>,
-        tags: Vec<(String, String)>,
-    },
-    Relation {
-        id: i64,
-        members: Vec<(i64, Role)>,
-        tags: Vec<(String, String)>,
-    },
+    Node { id: i64, at: Option<Coord<f64>>, tags: Vec<(String, String)> },
+    Way { id: i64, refs: Vec<i64>, tags: Vec<(String, String)> },
+    Relation { id: i64, members: Vec<(i64, Role)>, tags: Vec<(String, String)> },
 }
 
 /// A relation as parsed: id, way members, tags.
@@ -49,25 +37,15 @@ struct Parsed {
 
 /// Reads an OSM XML file (gzip-compressed when `gz`).
 pub(crate) fn read(path: &Path, gz: bool, opts: &ReadOptions) -> Result<Collected, OsmError> {
-    let file = std::fs::File::open(path).map_err(|source| OsmError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let input: Box<dyn Read> = if gz {
-        Box::new(flate2::read::MultiGzDecoder::new(BufReader::new(file)))
-    } else {
-        Box::new(file)
-    };
+    let file = std::fs::File::open(path).map_err(|source| OsmError::Io { path: path.to_path_buf(), source })?;
+    let input: Box<dyn Read> =
+        if gz { Box::new(flate2::read::MultiGzDecoder::new(BufReader::new(file))) } else { Box::new(file) };
     let parsed = parse(path, BufReader::with_capacity(1 << 16, input), opts)?;
     Ok(collect(parsed, opts))
 }
 
 fn xml_err(path: &Path, offset: u64, detail: impl Into<String>) -> OsmError {
-    OsmError::Xml {
-        path: path.to_path_buf(),
-        offset,
-        detail: detail.into(),
-    }
+    OsmError::Xml { path: path.to_path_buf(), offset, detail: detail.into() }
 }
 
 /// Attribute values of one element, unescaped.
@@ -94,18 +72,11 @@ fn num<T: std::str::FromStr>(
     elem: &str,
     key: &str,
 ) -> Result<T, OsmError> {
-    let v =
-        get(a, key).ok_or_else(|| xml_err(path, pos, format!("<{elem}> without {key}=\"…\"")))?;
-    v.trim()
-        .parse()
-        .map_err(|_| xml_err(path, pos, format!("<{elem}> has invalid {key}=\"{v}\"")))
+    let v = get(a, key).ok_or_else(|| xml_err(path, pos, format!("<{elem}> without {key}=\"…\"")))?;
+    v.trim().parse().map_err(|_| xml_err(path, pos, format!("<{elem}> has invalid {key}=\"{v}\"")))
 }
 
-fn parse(
-    path: &Path,
-    input: impl std::io::BufRead,
-    opts: &ReadOptions,
-) -> Result<Parsed, OsmError> {
+fn parse(path: &Path, input: impl std::io::BufRead, opts: &ReadOptions) -> Result<Parsed, OsmError> {
     let mut reader = Reader::from_reader(input);
     let mut buf = Vec::new();
     let mut p = Parsed {
@@ -120,9 +91,7 @@ fn parse(
     let mut root_seen = false;
     loop {
         let pos = reader.buffer_position();
-        let ev = reader
-            .read_event_into(&mut buf)
-            .map_err(|e| xml_err(path, reader.error_position(), e.to_string()))?;
+        let ev = reader.read_event_into(&mut buf).map_err(|e| xml_err(path, reader.error_position(), e.to_string()))?;
         let (e, empty) = match ev {
             Event::Start(e) => (e, false),
             Event::Empty(e) => (e, true),
@@ -147,11 +116,7 @@ fn parse(
         if !root_seen {
             root_seen = true;
             if name != "osm" && name != "osmChange" {
-                return Err(xml_err(
-                    path,
-                    pos,
-                    format!("the root element is <{name}>, not <osm>"),
-                ));
+                return Err(xml_err(path, pos, format!("the root element is <{name}>, not <osm>")));
             }
             buf.clear();
             continue;
@@ -161,8 +126,7 @@ fn parse(
             "node" | "way" | "relation" => {
                 finish(std::mem::replace(&mut cur, Current::None), &mut p, opts);
                 let id: i64 = num(path, pos, &a, "node/way/relation", "id")?;
-                let deleted =
-                    get(&a, "action") == Some("delete") || get(&a, "visible") == Some("false");
+                let deleted = get(&a, "action") == Some("delete") || get(&a, "visible") == Some("false");
                 cur = match name.as_str() {
                     _ if deleted => Current::None,
                     "node" => {
@@ -172,22 +136,10 @@ fn parse(
                         if at.is_none() {
                             p.bad_coords += 1;
                         }
-                        Current::Node {
-                            id,
-                            at,
-                            tags: Vec::new(),
-                        }
+                        Current::Node { id, at, tags: Vec::new() }
                     }
-                    "way" => Current::Way {
-                        id,
-                        refs: Vec::new(),
-                        tags: Vec::new(),
-                    },
-                    _ => Current::Relation {
-                        id,
-                        members: Vec::new(),
-                        tags: Vec::new(),
-                    },
+                    "way" => Current::Way { id, refs: Vec::new(), tags: Vec::new() },
+                    _ => Current::Relation { id, members: Vec::new(), tags: Vec::new() },
                 };
                 if empty {
                     finish(std::mem::replace(&mut cur, Current::None), &mut p, opts);
@@ -198,9 +150,9 @@ fn parse(
                 let v = get(&a, "v").unwrap_or("");
                 let kv = (k.to_string(), v.to_string());
                 match &mut cur {
-                    Current::Node { tags, .. }
-                    | Current::Way { tags, .. }
-                    | Current::Relation { tags, .. } => tags.push(kv),
+                    Current::Node { tags, .. } | Current::Way { tags, .. } | Current::Relation { tags, .. } => {
+                        tags.push(kv)
+                    }
                     Current::None => {}
                 }
             }
@@ -222,11 +174,7 @@ fn parse(
         buf.clear();
     }
     if !root_seen {
-        return Err(xml_err(
-            path,
-            reader.buffer_position(),
-            "no <osm> element: the file is empty or not OSM XML",
-        ));
+        return Err(xml_err(path, reader.buffer_position(), "no <osm> element: the file is empty or not OSM XML"));
     }
     if depth > 0 {
         return Err(xml_err(
@@ -246,8 +194,7 @@ fn finish(cur: Current, p: &mut Parsed, opts: &ReadOptions) {
             let Some(c) = at else { return };
             p.nodes.insert(id, c);
             if opts.points && !tags.is_empty() {
-                let t: Vec<(&str, &str)> =
-                    tags.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
+                let t: Vec<(&str, &str)> = tags.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
                 let t = own_tags(&t);
                 if (opts.wanted)(&borrow_tags(&t)) {
                     p.points.push((id, t, c));
@@ -285,25 +232,13 @@ fn collect(p: Parsed, opts: &ReadOptions) -> Collected {
     let mut ways = p.ways;
     for (id, members, tags) in p.relations {
         if let Some(old_style) = classify_relation(&borrow_tags(&tags), opts.wanted) {
-            c.relations.push(RawRelation {
-                id,
-                tags,
-                members,
-                old_style,
-            });
+            c.relations.push(RawRelation { id, tags, members, old_style });
         }
     }
     c.relations.sort_by_key(|r| r.id);
     for (id, (refs, tags)) in ways.iter_mut() {
         if way_wanted(&borrow_tags(tags), opts.wanted) {
-            c.ways.insert(
-                *id,
-                RawWay {
-                    refs: std::mem::take(refs),
-                    tags: std::mem::take(tags),
-                    wanted: true,
-                },
-            );
+            c.ways.insert(*id, RawWay { refs: std::mem::take(refs), tags: std::mem::take(tags), wanted: true });
         }
     }
     for rel in &c.relations {
@@ -312,14 +247,7 @@ fn collect(p: Parsed, opts: &ReadOptions) -> Collected {
                 continue;
             }
             if let Some((refs, tags)) = ways.remove(m) {
-                c.ways.insert(
-                    *m,
-                    RawWay {
-                        refs,
-                        tags,
-                        wanted: false,
-                    },
-                );
+                c.ways.insert(*m, RawWay { refs, tags, wanted: false });
             }
         }
     }

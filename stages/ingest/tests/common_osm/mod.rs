@@ -9,19 +9,12 @@ use landscaper_ingest::osm::{read_osm, OsmGeometry, OsmObject, OsmStats, ReadOpt
 /// `None` after printing "skipped: missing <path>" when it is absent. With
 /// the `CI` environment variable set, a missing file is a failure.
 pub fn data_file(rel: &str) -> Option<PathBuf> {
-    let path = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/"
-    ))
-    .join(rel);
+    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/")).join(rel);
     if path.is_file() {
         return Some(path);
     }
     if std::env::var_os("CI").is_some() {
-        panic!(
-            "missing test data file {} (expected the shared/ folder beside the project root)",
-            path.display()
-        );
+        panic!("missing test data file {} (expected the shared/ folder beside the project root)", path.display());
     }
     eprintln!("skipped: missing {}", path.display());
     None
@@ -54,8 +47,5 @@ pub fn has(o: &OsmObject, key: &str, value: &str) -> bool {
 
 /// Whether `osmium` can be run.
 pub fn osmium_available() -> bool {
-    std::process::Command::new("osmium")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success())
+    std::process::Command::new("osmium").arg("--version").output().is_ok_and(|o| o.status.success())
 }

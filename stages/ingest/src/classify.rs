@@ -1,0 +1,223 @@
+//! Classification: OSM objects into the config's feature classes, in model
+//! millimetres. Areas and buildings are clipped to the region one by one;
+//! the lines of a path class are buffered to their width (never below the
+//! class's minimum printable width, paper section 6.1) and unioned into one
+//! area per class.
+
+use std::collections::BTreeMap;
+
+use geo::{Area, BooleanOps, Buffer, Orient};
+use geo_types::{Coord, LineString, MultiPolygon, Polygon};
+use landscaper_model::{Feature, FeatureKind, Frame, ProgressSink, SourceRef, TagRule};
+use rayon::prelude::*;
+
+use crate::osm::{self, ObjKind, OsmGeometry, OsmObject, ReadOptions};
+use crate::proj::Crs;
+use crate::stage::{ClassSummary, IngestError, IngestParams};
+
+/// Objects, reader counts, reader issues.
+pub(crate) type OsmRead = (Vec<OsmObject>, BTreeMap<String, u64>, BTreeMap<String, u64>);
+
+/// Reads every OSM file of the config with the classes' tag filter.
+pub(crate) fn read_osm(p: &IngestParams, progress: &dyn ProgressSink) -> Result<OsmRead, IngestError> {
+    let rules: Vec<(Vec<TagRule>, Vec<TagRule>)> =
+        p.classes.iter().map(|c| (parse_rules(&c.tags), parse_rules(&c.exclude))).collect();
+    let wanted = |tags: &[(&str, &str)]| rules.iter().any(|(inc, exc)| selects(inc, exc, tags));
+    let b = ring_bbox(&p.region);
+    let opts = ReadOptions { bbox: b, wanted: &wanted, points: false };
+    progress.phase("reading OSM", p.osm.len() as u64);
+    let mut objects: BTreeMap<osm::OsmId, OsmObject> = BTreeMap::new();
+    let mut counts = BTreeMap::new();
+    let mut issues = BTreeMap::new();
+    for f in &p.osm {
+        let (objs, stats) = osm::read_osm(f, &opts)?;
+        for (k, v) in
+            [("nodes", stats.nodes), ("ways", stats.ways), ("relations", stats.relations), ("kept", stats.kept)]
+        {
+            *counts.entry(k.to_string()).or_insert(0) += v;
+        }
+        for (k, v) in stats.skipped.iter() {
+            *issues.entry(format!("skipped: {k}")).or_insert(0) += v;
+        }
+        for (k, v) in stats.repaired.iter() {
+            *issues.entry(format!("repaired: {k}")).or_insert(0) += v;
+        }
+        for o in objs {
+            objects.entry(o.id).or_insert(o);
+        }
+        progress.inc(1);
+    }
+    if objects.is_empty() && !p.osm.is_empty() {
+        let names: Vec<_> = p.osm.iter().map(|f| f.display().to_string()).collect();
+        tracing::warn!(
+            "{}: no OSM objects of any feature class in the region; the model will be bare terrain (is this the right extract?)",
+            names.join(", ")
+        );
+    }
+    Ok((objects.into_values().collect(), counts, issues))
+}
+
+fn parse_rules(rules: &[String]) -> Vec<TagRule> {
+    rules.iter().filter_map(|r| TagRule::parse(r).ok()).collect()
+}
+
+fn selects(inc: &[TagRule], exc: &[TagRule], tags: &[(&str, &str)]) -> bool {
+    inc.iter().any(|r| r.matches(tags.iter().copied())) && !exc.iter().any(|r| r.matches(tags.iter().copied()))
+}
+
+pub(crate) fn ring_bbox(ring: &[[f64; 2]]) -> [f64; 4] {
+    ring.iter().fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, p| {
+        [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])]
+    })
+}
+
+fn source(o: &OsmObject) -> SourceRef {
+    let kind = match o.id.kind {
+        ObjKind::Node => "node",
+        ObjKind::Way => "way",
+        ObjKind::Relation => "relation",
+    };
+    SourceRef { kind: kind.into(), id: o.id.id }
+}
+
+const KEPT_ATTRS: [&str; 6] = ["building", "height", "building:levels", "roof:shape", "min_height", "name"];
+
+/// Sorts objects into classes and turns them into features in model mm.
+pub(crate) fn classify(
+    p: &IngestParams,
+    objects: &[OsmObject],
+    crs: Crs,
+    frame: &Frame,
+    region: &Polygon<f64>,
+    progress: &dyn ProgressSink,
+) -> (Vec<Feature>, BTreeMap<String, ClassSummary>) {
+    let rules: Vec<_> = p.classes.iter().map(|c| (parse_rules(&c.tags), parse_rules(&c.exclude))).collect();
+    let region_mp = MultiPolygon(vec![region.clone()]);
+    let mut summaries: BTreeMap<String, ClassSummary> =
+        p.classes.iter().map(|c| (c.name.clone(), ClassSummary::default())).collect();
+    // Objects per class, in OSM id order.
+    let mut members: Vec<Vec<&OsmObject>> = vec![Vec::new(); p.classes.len()];
+    for o in objects {
+        let tags: Vec<(&str, &str)> = o.tags.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
+        let mut taken = false;
+        for (ci, c) in p.classes.iter().enumerate() {
+            if (taken && !c.shared) || !selects(&rules[ci].0, &rules[ci].1, &tags) {
+                continue;
+            }
+            let fits = matches!(
+                (&o.geometry, c.kind),
+                (OsmGeometry::Area(_), FeatureKind::Area | FeatureKind::Building)
+                    | (OsmGeometry::Line(_), FeatureKind::Path)
+            );
+            if fits {
+                members[ci].push(o);
+                taken = true;
+            } else {
+                let why = match c.kind {
+                    FeatureKind::Path => "not a line",
+                    _ => "not an area",
+                };
+                *summaries.get_mut(&c.name).unwrap().skipped.entry(why.into()).or_insert(0) += 1;
+            }
+        }
+        progress.inc(1);
+    }
+    let to_model = |c: Coord<f64>| {
+        let (x, y) = crs.from_lonlat(c.x, c.y);
+        let [x, y] = frame.to_model(x, y);
+        Coord { x, y }
+    };
+    let results: Vec<(Vec<Feature>, ClassSummary)> = p
+        .classes
+        .par_iter()
+        .zip(members.par_iter())
+        .enumerate()
+        .map(|(ci, (c, objs))| {
+            let mut s = ClassSummary::default();
+            let mut out = Vec::new();
+            match c.kind {
+                FeatureKind::Area | FeatureKind::Building => {
+                    for o in objs {
+                        let OsmGeometry::Area(mp) = &o.geometry else {
+                            continue;
+                        };
+                        let mp = map_mp(mp, &to_model);
+                        let clipped = mp.intersection(&region_mp).orient(geo::orient::Direction::Default);
+                        let a = clipped.unsigned_area();
+                        if clipped.0.is_empty() {
+                            *s.skipped.entry("outside the region".into()).or_insert(0) += 1;
+                            continue;
+                        }
+                        if a < c.min_area_mm2 {
+                            *s.skipped.entry("smaller than min_area_mm2".into()).or_insert(0) += 1;
+                            continue;
+                        }
+                        let attrs = KEPT_ATTRS
+                            .iter()
+                            .filter(|_| c.kind == FeatureKind::Building)
+                            .filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string())))
+                            .collect();
+                        s.areas += 1;
+                        s.sources += 1;
+                        s.area_mm2 += a;
+                        out.push(Feature { class: ci as u16, area: clipped, sources: vec![source(o)], attrs });
+                    }
+                }
+                FeatureKind::Path => {
+                    let key = rules[ci].0.first().map(|r| r.key.clone()).unwrap_or_default();
+                    let mut pieces = Vec::new();
+                    let mut sources = Vec::new();
+                    for o in objs {
+                        let OsmGeometry::Line(ls) = &o.geometry else {
+                            continue;
+                        };
+                        let ls = LineString::new(ls.coords().map(|c| to_model(*c)).collect());
+                        let width_m = o.tag(&key).and_then(|v| c.widths_m.get(v)).copied().unwrap_or(c.width_m);
+                        let w = frame.mm(width_m).max(c.min_width_mm);
+                        let style = geo::algorithm::buffer::BufferStyle::new(w / 2.0)
+                            .line_join(geo::algorithm::buffer::LineJoin::Round(w / 8.0))
+                            .line_cap(geo::algorithm::buffer::LineCap::Round(w / 8.0));
+                        let b = ls.buffer_with_style(style);
+                        if b.0.is_empty() {
+                            *s.skipped.entry("degenerate line".into()).or_insert(0) += 1;
+                            continue;
+                        }
+                        pieces.extend(b.0);
+                        sources.push(source(o));
+                    }
+                    if !pieces.is_empty() {
+                        let union = geo::unary_union(pieces.iter());
+                        let clipped = union.intersection(&region_mp).orient(geo::orient::Direction::Default);
+                        let a = clipped.unsigned_area();
+                        if !clipped.0.is_empty() && a > 0.0 {
+                            s.areas = clipped.0.len() as u64;
+                            s.sources = sources.len() as u64;
+                            s.area_mm2 = a;
+                            out.push(Feature { class: ci as u16, area: clipped, sources, attrs: BTreeMap::new() });
+                        } else {
+                            *s.skipped.entry("outside the region".into()).or_insert(0) += sources.len() as u64;
+                        }
+                    }
+                }
+            }
+            (out, s)
+        })
+        .collect();
+    let mut features = Vec::new();
+    for ((out, mut s), c) in results.into_iter().zip(&p.classes) {
+        features.extend(out);
+        let pre = summaries.remove(&c.name).unwrap_or_default();
+        for (k, v) in pre.skipped {
+            *s.skipped.entry(k).or_insert(0) += v;
+        }
+        summaries.insert(c.name.clone(), s);
+    }
+    (features, summaries)
+}
+
+fn map_mp(mp: &MultiPolygon<f64>, f: &impl Fn(Coord<f64>) -> Coord<f64>) -> MultiPolygon<f64> {
+    let ring = |ls: &LineString<f64>| LineString::new(ls.coords().map(|c| f(*c)).collect());
+    MultiPolygon(
+        mp.0.iter().map(|p| Polygon::new(ring(p.exterior()), p.interiors().iter().map(ring).collect())).collect(),
+    )
+}
