@@ -3,7 +3,8 @@
 //! For each example config, runs the whole pipeline uncached a few times and
 //! reports the median seconds of every stage, then a warm (all cached) build.
 //! Where `osmium` is installed, times `osmium export` of the same OSM file as
-//! a reference for ingest. Set `LANDSCAPER_BENCH_RUNS` to change the count.
+//! a reference for ingest. Set `LANDSCAPER_BENCH_RUNS` to change the count;
+//! `configs/juan_de_fuca.json` (6.5 M DEM samples) runs once.
 
 use std::path::Path;
 use std::time::Instant;
@@ -22,7 +23,8 @@ fn main() {
     let runs: usize = std::env::var("LANDSCAPER_BENCH_RUNS").ok().and_then(|s| s.parse().ok()).unwrap_or(5);
     let tmp = tempfile::tempdir().expect("temp dir");
     println!("{:<10} {:<12} {:>10} {:>10}", "config", "stage", "median s", "min s");
-    for name in ["andorra", "bayreuth"] {
+    for name in ["andorra", "bayreuth", "juan_de_fuca"] {
+        let runs = if name == "juan_de_fuca" { 1 } else { runs };
         let path = root.join("configs").join(format!("{name}.json"));
         let cfg = match Config::load(&path) {
             Ok(c) => c,

@@ -116,7 +116,10 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
     check_inputs(cfg)?;
     let store = if opts.no_cache { None } else { Some(open_store(opts.cache_dir.as_deref())?) };
     let mut p = Pipeline::new(cfg);
-    let want = if opts.debug_geojson { vec![p.ingest, p.triangulate, p.mark] } else { vec![] };
+    let mut want = vec![p.segment];
+    if opts.debug_geojson {
+        want.extend([p.ingest, p.triangulate, p.mark]);
+    }
     let run = p.dag.run(store.as_ref(), &want, opts.quiet)?;
     let records: Vec<StageRecord> = run.records(&p.dag);
     let out = out_dir(cfg, opts);
@@ -132,7 +135,11 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
         );
         write("debug/ingest.geojson", crate::debug::ingest(i).as_bytes())?;
         write("debug/mark.geojson", crate::debug::mark(i, t, m).as_bytes())?;
+        let seg = run.output(p.segment).expect("asked for");
+        write("debug/segment.geojson", crate::debug::segment(i, seg).as_bytes())?;
     }
+    let seg: &landscaper_segment::SegmentOutput = run.output(p.segment).expect("asked for");
+    write("segments.svg", landscaper_segment::svg(&seg.layers, &seg.segmented).as_bytes())?;
     let report =
         Report { model: cfg.name().to_string(), landscaper_version: env!("CARGO_PKG_VERSION"), stages: records };
     let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Internal(e.to_string()))?;

@@ -36,3 +36,18 @@ pub fn mark(i: &Ingested, t: &Triangulated, m: &Marked) -> String {
         .collect();
     serde_json::to_string(&json!({ "type": "FeatureCollection", "features": features })).expect("JSON")
 }
+
+/// `debug/segment.geojson`: every piece's footprint with its code and layer.
+pub fn segment(i: &Ingested, s: &landscaper_segment::SegmentOutput) -> String {
+    let features: Vec<_> = landscaper_segment::pieces_as_polygons(&s.layers, &s.segmented)
+        .into_iter()
+        .map(|(code, layer, mp)| {
+            json!({
+                "type": "Feature",
+                "properties": { "code": code, "layer": layer },
+                "geometry": { "type": "MultiPolygon", "coordinates": geojson_multipolygon(&mp, &i.terrain) },
+            })
+        })
+        .collect();
+    serde_json::to_string(&json!({ "type": "FeatureCollection", "features": features })).expect("JSON")
+}

@@ -6,13 +6,15 @@
 //! | ingest | region, crs, scale, vertical exaggeration, base, class selection and path widths | DEM and OSM file contents |
 //! | triangulate | `triangulation` (max error, max edge) | ingest |
 //! | mark | `priorities` (as class indices), `min_overlap_mm2` | ingest, triangulate |
+//! | segment | `printer.bed`, `printer.margin_mm`, `segmentation` | ingest, triangulate, mark |
 //!
-//! The later stages (segment, design, pack) join this table as they land;
-//! see ARCHITECTURE.md.
+//! The later stages (design, pack) join this table as they land; see
+//! ARCHITECTURE.md.
 
 use landscaper_ingest::{IngestError, IngestParams, Ingested};
 use landscaper_mark::{MarkError, MarkParams, Marked};
 use landscaper_model::Config;
+use landscaper_segment::{SegError, SegParams, SegmentOutput};
 use landscaper_triangulate::{TriError, TriParams, Triangulated};
 use petgraph::graph::NodeIndex;
 
@@ -28,6 +30,32 @@ pub struct Pipeline {
     pub triangulate: NodeIndex,
     /// The mark stage.
     pub mark: NodeIndex,
+    /// The segment stage.
+    pub segment: NodeIndex,
+}
+
+impl From<SegError> for RunError {
+    fn from(e: SegError) -> RunError {
+        match e {
+            SegError::InvalidParams(_) | SegError::DoesNotFit(_) => RunError::Input(format!("segment: {e}")),
+            _ => RunError::Internal(format!("segment: {e}")),
+        }
+    }
+}
+
+/// The segment summary: per layer figures and every piece's code.
+fn segment_summary(s: &SegmentOutput) -> serde_json::Value {
+    let pieces: Vec<_> = s
+        .segmented
+        .pieces
+        .iter()
+        .map(|p| serde_json::json!({ "code": p.code, "layer": s.layers[p.layer].name, "area_mm2": p.area_mm2 }))
+        .collect();
+    serde_json::json!({
+        "cell_mm": s.segmented.cell_mm,
+        "layers": params(&s.segmented.layers),
+        "pieces": pieces,
+    })
 }
 
 impl From<TriError> for RunError {
@@ -106,6 +134,27 @@ impl Pipeline {
             ),
             &[ingest, triangulate],
         );
-        Pipeline { dag, ingest, triangulate, mark }
+        let sp = SegParams {
+            bed: cfg.printer.bed.clone(),
+            margin_mm: cfg.printer.margin_mm,
+            rotations: cfg.segmentation.rotations,
+            translations: cfg.segmentation.translations,
+            min_piece_area_mm2: cfg.segmentation.min_piece_area_mm2,
+            min_printable_area_mm2: cfg.segmentation.min_printable_area_mm2,
+        };
+        let segment = dag.add(
+            Node::new(
+                "segment",
+                landscaper_segment::VERSION,
+                params(&sp),
+                move |i, progress| {
+                    let (t, tri, m) = (&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1), i.get::<Marked>(2));
+                    Ok(landscaper_segment::run(t, tri, m, &sp, progress)?)
+                },
+                segment_summary,
+            ),
+            &[ingest, triangulate, mark],
+        );
+        Pipeline { dag, ingest, triangulate, mark, segment }
     }
 }

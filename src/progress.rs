@@ -16,6 +16,9 @@ pub struct Progress {
     start: Instant,
     shown: Mutex<bool>,
     enabled: bool,
+    stage: String,
+    /// The current phase and when it started, for `-vv` timings.
+    current: Mutex<(String, Instant)>,
 }
 
 impl Progress {
@@ -33,6 +36,8 @@ impl Progress {
             start: Instant::now(),
             shown: Mutex::new(false),
             enabled: !quiet && std::io::stderr().is_terminal(),
+            stage: stage.to_string(),
+            current: Mutex::new((String::from("start"), Instant::now())),
         }
     }
 
@@ -52,14 +57,23 @@ impl Progress {
         }
     }
 
+    /// Logs how long the current phase took (at debug level) and starts the next.
+    fn next_phase(&self, msg: &str) {
+        let mut cur = self.current.lock().unwrap_or_else(|e| e.into_inner());
+        tracing::debug!(stage = %self.stage, phase = %cur.0, "{:.3} s", cur.1.elapsed().as_secs_f64());
+        *cur = (msg.to_string(), Instant::now());
+    }
+
     /// Ends the bar.
     pub fn finish(&self) {
+        self.next_phase("done");
         self.bar.finish_and_clear();
     }
 }
 
 impl landscaper_model::ProgressSink for Progress {
     fn phase(&self, msg: &str, len: u64) {
+        self.next_phase(msg);
         self.bar.set_length(len);
         self.bar.set_position(0);
         self.bar.set_message(msg.to_string());

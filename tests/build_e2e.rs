@@ -50,7 +50,10 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = build(&cfg, &out, &cache, &["--debug-geojson"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let r = report(&out);
-    assert_eq!(cache_states(&r), states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss")]));
+    assert_eq!(
+        cache_states(&r),
+        states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss"), ("segment", "miss")])
+    );
     let s = &r["stages"][0]["summary"];
     assert_eq!(s["crs"].as_str().unwrap(), "EPSG:32631 (WGS 84 / UTM zone 31N)");
     // 0.06° × 0.05° at 42.5° N is 4.92 × 5.56 km; in UTM 31N the box is turned by
@@ -64,12 +67,17 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     assert!(s["classes"]["buildings"]["areas"].as_u64().unwrap() > 10);
     let first = std::fs::read(out.join("debug/ingest.geojson")).unwrap();
     let first_mark = std::fs::read(out.join("debug/mark.geojson")).unwrap();
+    let first_svg = std::fs::read(out.join("segments.svg")).unwrap();
+    assert!(String::from_utf8_lossy(&first_svg).contains("B-C1R1"), "the base's first piece is drawn with its code");
     let gj: serde_json::Value = serde_json::from_slice(&first).unwrap();
     assert!(gj["features"].as_array().unwrap().len() > 20);
 
     let o = build(&cfg, &out, &cache, &["--debug-geojson"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(cache_states(&report(&out)), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit")]));
+    assert_eq!(
+        cache_states(&report(&out)),
+        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit")])
+    );
     assert_eq!(report(&out)["stages"][0]["summary"], r["stages"][0]["summary"], "a hit reports the same summary");
     // Deterministic: a warm build writes the same bytes as the cold one, and so does an uncached one.
     assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);
@@ -77,9 +85,15 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = build(&cfg, &out, &cache, &["--debug-geojson", "--no-cache"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);
-    assert_eq!(cache_states(&report(&out)), states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss")]));
+    assert_eq!(
+        cache_states(&report(&out)),
+        states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss"), ("segment", "miss")])
+    );
 
     assert_eq!(std::fs::read(out.join("debug/mark.geojson")).unwrap(), first_mark);
+
+    assert_eq!(std::fs::read(out.join("segments.svg")).unwrap(), first_svg);
+    assert!(out.join("debug/segment.geojson").exists());
 
     // `stages` shows the key and that it is cached; gc keeps it, clear removes it.
     let o = landscaper(&["stages", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
@@ -88,7 +102,7 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = landscaper(&["cache", "gc", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("removed 0 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
     let o = landscaper(&["cache", "clear", "--cache-dir", cache.to_str().unwrap()]);
-    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 3 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 4 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
 }
 
 #[test]
@@ -142,16 +156,22 @@ fn changing_one_parameter_reruns_only_the_stages_below_it() {
         cache_states(&report(&out))
     };
     run("");
-    assert_eq!(run(""), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit")]));
+    assert_eq!(run(""), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit")]));
     // mark reads the priorities; nothing above it does.
     let prio = r#""priorities": ["water", "forest"],"#;
-    assert_eq!(run(prio), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "miss")]));
+    assert_eq!(run(prio), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "miss"), ("segment", "miss")]));
     // triangulate reads its error bound; mark is below it.
     let tri = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 },"#;
-    assert_eq!(run(tri), states(&[("ingest", "hit"), ("triangulate", "miss"), ("mark", "miss")]));
+    assert_eq!(run(tri), states(&[("ingest", "hit"), ("triangulate", "miss"), ("mark", "miss"), ("segment", "miss")]));
+    // segment reads the segmentation search; nothing above it does.
+    let seg = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "segmentation": { "rotations": 4 },"#;
+    assert_eq!(run(seg), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "miss")]));
     // Ingest reads the scale; everything is below it. The fit offset is read by no stage yet (design).
     let scale = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.3,"#;
-    assert_eq!(run(scale), states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss")]));
+    assert_eq!(
+        run(scale),
+        states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss"), ("segment", "miss")])
+    );
     let offset = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5,"#;
-    assert_eq!(run(offset), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit")]));
+    assert_eq!(run(offset), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit")]));
 }

@@ -47,6 +47,9 @@ pub(crate) fn read_osm(p: &IngestParams, progress: &dyn ProgressSink) -> Result<
         }
         progress.inc(1);
     }
+    for (why, n) in issues.iter().filter(|(k, _)| k.starts_with("skipped") && !k.ends_with("outside region")) {
+        tracing::warn!("OSM: {n} object(s) {why} (broken or cut by the extract); the rest of the model is unaffected");
+    }
     if objects.is_empty() && !p.osm.is_empty() {
         let names: Vec<_> = p.osm.iter().map(|f| f.display().to_string()).collect();
         tracing::warn!(

@@ -3,8 +3,8 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use geo::{BoundingRect, Contains, Orient};
-use geo_types::{Coord, LineString, Point, Polygon};
+use geo::{BoundingRect, Orient};
+use geo_types::{Coord, LineString, Polygon};
 use landscaper_model::{Config, FeatureKind, Frame, HeightGrid, ProgressSink, Terrain};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -232,9 +232,9 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
     let (mut inside, mut missing) = (0usize, 0usize);
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for j in 0..ny {
-        for i in 0..nx {
-            let pt = Point::new(x0 + i as f64 * spacing, y1 - j as f64 * spacing);
-            if region_map.contains(&pt) {
+        let y = y1 - j as f64 * spacing;
+        for i in row_inside(&region_map, y, x0, spacing, nx) {
+            {
                 inside += 1;
                 let v = grid.data[j * nx + i];
                 if v.is_nan() {
@@ -297,6 +297,31 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
     let terrain =
         Terrain { frame, region, heights, classes: p.classes.iter().map(|c| c.name.clone()).collect(), features };
     Ok(Ingested { terrain, summary })
+}
+
+/// The columns `i` of a grid row at `y` whose points `x0 + i * spacing` lie
+/// inside the polygon (even-odd rule over all rings, half-open in y), found
+/// by scanline crossings: linear in the row and the ring length.
+fn row_inside(poly: &Polygon<f64>, y: f64, x0: f64, spacing: f64, nx: usize) -> impl Iterator<Item = usize> {
+    let mut xs: Vec<f64> = Vec::new();
+    for ring in std::iter::once(poly.exterior()).chain(poly.interiors()) {
+        for l in ring.lines() {
+            let (a, b) = (l.start, l.end);
+            if (a.y <= y) != (b.y <= y) {
+                xs.push(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+            }
+        }
+    }
+    xs.sort_by(f64::total_cmp);
+    let mut cols = Vec::new();
+    for pair in xs.chunks_exact(2) {
+        let first = ((pair[0] - x0) / spacing).ceil().max(0.0) as usize;
+        let last = ((pair[1] - x0) / spacing).floor();
+        if last >= 0.0 {
+            cols.extend(first..=(last as usize).min(nx.saturating_sub(1)));
+        }
+    }
+    cols.into_iter()
 }
 
 fn ring_center(ring: &[[f64; 2]]) -> [f64; 2] {

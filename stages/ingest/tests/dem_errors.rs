@@ -312,3 +312,47 @@ fn other_errors() {
     let r = read_dem(&p).unwrap();
     assert_eq!(r.bounds(), [-71.0, -34.0, -70.0, -33.0]);
 }
+
+/// A config over a small synthetic DEM at lon 10..12, lat 49..50.
+fn stage_params(dem: &Path) -> landscaper_ingest::IngestParams {
+    let text = format!(
+        r#"{{ "region": {{ "bbox": [10.5, 49.2, 11.5, 49.8] }}, "inputs": {{ "dem": [{:?}] }} }}"#,
+        dem.display().to_string()
+    );
+    let cfg = landscaper_model::Config::parse(&text, Path::new("m.json")).unwrap();
+    let mut p = landscaper_ingest::IngestParams::from_config(&cfg);
+    p.dem = vec![dem.to_path_buf()];
+    p
+}
+
+#[test]
+fn ingest_stage_rejects_an_all_nodata_dem() {
+    let (_d, p) = tmp("void.tif");
+    let geo = Geo::ScaleTie(GEO_4326_AREA, (0.25, 0.25), (10.0, 50.0));
+    write_tiff::<colortype::GrayI16>(
+        &p,
+        8,
+        4,
+        &[-32768; 32],
+        Compression::Uncompressed,
+        Predictor::None,
+        None,
+        geo,
+        Some("-32768"),
+    );
+    let e = landscaper_ingest::run(&stage_params(&p), &landscaper_model::NoProgress).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("void.tif") && msg.contains("no valid elevation"), "{msg}");
+    assert!(e.is_input_error());
+}
+
+#[test]
+fn ingest_stage_rejects_an_unknown_crs() {
+    let (_d, p) = tmp("lambert.tif");
+    // ProjectedCSTypeGeoKey 2154: RGF93 / Lambert-93, which Landscaper does not project.
+    let keys: &[u16] = &[1, 1, 0, 3, 1024, 0, 1, 1, 1025, 0, 1, 1, 3072, 0, 1, 2154];
+    let geo = Geo::ScaleTie(keys, (90.0, 90.0), (600000.0, 6800000.0));
+    write_tiff::<colortype::GrayI16>(&p, 8, 4, &[500; 32], Compression::Uncompressed, Predictor::None, None, geo, None);
+    let msg = landscaper_ingest::run(&stage_params(&p), &landscaper_model::NoProgress).unwrap_err().to_string();
+    assert!(msg.contains("lambert.tif") && msg.contains("2154"), "{msg}");
+}

@@ -197,11 +197,19 @@ pub struct Segmentation {
     /// Smallest piece area in mm² (unless the feature itself is smaller).
     #[serde(default = "d_min_piece")]
     pub min_piece_area_mm2: f64,
+    /// Parts of a layer smaller than this (mm²) cannot be printed and are dropped with a warning.
+    #[serde(default = "d_min_printable")]
+    pub min_printable_area_mm2: f64,
 }
 
 impl Default for Segmentation {
     fn default() -> Self {
-        Segmentation { rotations: 10, translations: 10, min_piece_area_mm2: d_min_piece() }
+        Segmentation {
+            rotations: 10,
+            translations: 10,
+            min_piece_area_mm2: d_min_piece(),
+            min_printable_area_mm2: d_min_printable(),
+        }
     }
 }
 
@@ -266,6 +274,9 @@ fn d_ten() -> u32 {
 }
 fn d_min_piece() -> f64 {
     25.0
+}
+fn d_min_printable() -> f64 {
+    1.0
 }
 fn d_formats() -> Vec<Format> {
     vec![Format::Stl, Format::ThreeMf]
@@ -400,6 +411,7 @@ impl Config {
             ("min_overlap_mm2", self.min_overlap_mm2),
             ("printer.margin_mm", self.printer.margin_mm),
             ("segmentation.min_piece_area_mm2", self.segmentation.min_piece_area_mm2),
+            ("segmentation.min_printable_area_mm2", self.segmentation.min_printable_area_mm2),
         ];
         for (field, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {

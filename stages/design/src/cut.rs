@@ -1,0 +1,175 @@
+//! Cutting a surface's breaklines (e.g. the TIN's edges) at a footprint's
+//! boundary, so that the footprint triangulation can contain them: the
+//! boundary rings gain a vertex wherever a breakline crosses or touches them,
+//! and the breaklines are split into pieces that never cross the boundary.
+
+use std::collections::HashMap;
+
+use crate::footprint::{segments, Ring, EPS_MM};
+use crate::seggrid::{Seg, SegGrid};
+
+/// The footprint rings refined at the breaklines, and the breakline pieces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cut {
+    /// The rings with the crossing and touching points of breaklines inserted,
+    /// same orientation and order as the input.
+    pub rings: Vec<Ring>,
+    /// Breakline pieces that do not cross the boundary, do not run along it,
+    /// and lie (at least partly) inside the footprint's bounding box. Their
+    /// endpoints on the boundary are exactly ring vertices.
+    pub segments: Vec<Seg>,
+}
+
+fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
+}
+
+fn key(p: [f64; 2]) -> (u64, u64) {
+    (p[0].to_bits(), p[1].to_bits())
+}
+
+/// Cuts `breaklines` at the boundary of the cleaned `rings`.
+pub fn cut(rings: &[Ring], breaklines: &[Seg]) -> Cut {
+    if breaklines.is_empty() {
+        return Cut { rings: rings.to_vec(), segments: Vec::new() };
+    }
+    let grid = SegGrid::new(segments(rings));
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in &rings[0] {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    // Split points per boundary segment: (parameter, point).
+    let mut splits: Vec<Vec<(f64, [f64; 2])>> = vec![Vec::new(); grid.segs.len()];
+    let mut pieces: Vec<Seg> = Vec::new();
+    let mut near = Vec::new();
+    let mut stops: Vec<(f64, [f64; 2])> = Vec::new();
+    for e in breaklines {
+        let (p, q) = (e[0], e[1]);
+        if dist2(p, q) <= EPS_MM * EPS_MM {
+            continue;
+        }
+        let b = crate::seggrid::bbox(e);
+        if b[1][0] < lo[0] - EPS_MM || b[0][0] > hi[0] + EPS_MM || b[1][1] < lo[1] - EPS_MM || b[0][1] > hi[1] + EPS_MM
+        {
+            continue;
+        }
+        grid.query([[b[0][0] - EPS_MM, b[0][1] - EPS_MM], [b[1][0] + EPS_MM, b[1][1] + EPS_MM]], &mut near);
+        stops.clear();
+        stops.push((0.0, p));
+        stops.push((1.0, q));
+        let len_e = dist2(p, q).sqrt();
+        for &si in &near {
+            let s = grid.segs[si as usize];
+            let (a, c) = (s[0], s[1]);
+            let len_s = dist2(a, c).sqrt();
+            let (dp, dq) = (orient(a, c, p) / len_s, orient(a, c, q) / len_s);
+            // Breakline endpoints on the boundary segment.
+            for (t, x, dx) in [(0.0, p, dp), (1.0, q, dq)] {
+                if dx.abs() > EPS_MM {
+                    continue;
+                }
+                let u = ((x[0] - a[0]) * (c[0] - a[0]) + (x[1] - a[1]) * (c[1] - a[1])) / (len_s * len_s);
+                if u * len_s <= -EPS_MM || (1.0 - u) * len_s <= -EPS_MM {
+                    continue;
+                }
+                if u * len_s <= EPS_MM {
+                    stops.push((t, a));
+                } else if (1.0 - u) * len_s <= EPS_MM {
+                    stops.push((t, c));
+                } else {
+                    splits[si as usize].push((u, x));
+                }
+            }
+            // A proper crossing.
+            if (dp > EPS_MM && dq < -EPS_MM) || (dp < -EPS_MM && dq > EPS_MM) {
+                let (da, dc) = (orient(p, q, a) / len_e, orient(p, q, c) / len_e);
+                if (da > EPS_MM && dc > EPS_MM) || (da < -EPS_MM && dc < -EPS_MM) {
+                    continue;
+                }
+                let t = dp / (dp - dq);
+                if da.abs() <= EPS_MM {
+                    stops.push((t, a));
+                } else if dc.abs() <= EPS_MM {
+                    stops.push((t, c));
+                } else {
+                    let x = [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])];
+                    let u = da / (da - dc);
+                    splits[si as usize].push((u, x));
+                    stops.push((t, x));
+                }
+            }
+        }
+        stops.sort_by(|x, y| x.0.total_cmp(&y.0));
+        // Endpoints snapped onto a boundary vertex replace the raw endpoint.
+        let mut chain: Vec<[f64; 2]> = Vec::with_capacity(stops.len());
+        for (i, &(t, x)) in stops.iter().enumerate() {
+            let raw_end = (i == 0 && t == 0.0 && x == p) || (t == 1.0 && x == q);
+            if raw_end && stops.iter().any(|&(t2, x2)| t2 == t && x2 != x) {
+                continue;
+            }
+            if chain.last().is_none_or(|&l| dist2(l, x) > EPS_MM * EPS_MM) {
+                chain.push(x);
+            }
+        }
+        for w in chain.windows(2) {
+            let m = [(w[0][0] + w[1][0]) / 2.0, (w[0][1] + w[1][1]) / 2.0];
+            if m[0] < lo[0] || m[0] > hi[0] || m[1] < lo[1] || m[1] > hi[1] {
+                continue;
+            }
+            if grid.distance_within(m, EPS_MM, &mut near).is_some() {
+                continue; // runs along the boundary
+            }
+            pieces.push([w[0], w[1]]);
+        }
+    }
+    // Refine the rings; split points closer than EPS to a kept point merge into it.
+    let mut merged: HashMap<(u64, u64), [f64; 2]> = HashMap::new();
+    let mut out = Vec::with_capacity(rings.len());
+    let mut si = 0;
+    for r in rings {
+        let mut ring = Vec::with_capacity(r.len());
+        for i in 0..r.len() {
+            let (a, c) = (r[i], r[(i + 1) % r.len()]);
+            ring.push(a);
+            let sp = &mut splits[si];
+            si += 1;
+            sp.sort_by(|x, y| x.0.total_cmp(&y.0));
+            let mut last = a;
+            for &(_, x) in sp.iter() {
+                if dist2(last, x) <= EPS_MM * EPS_MM {
+                    merged.insert(key(x), last);
+                } else if dist2(c, x) <= EPS_MM * EPS_MM {
+                    merged.insert(key(x), c);
+                } else {
+                    ring.push(x);
+                    last = x;
+                }
+            }
+        }
+        out.push(ring);
+    }
+    let fix = |p: [f64; 2]| merged.get(&key(p)).copied().unwrap_or(p);
+    let mut segs: Vec<Seg> = pieces.into_iter().map(|s| [fix(s[0]), fix(s[1])]).filter(|s| s[0] != s[1]).collect();
+    for s in &mut segs {
+        if (s[1][0], s[1][1]) < (s[0][0], s[0][1]) {
+            s.swap(0, 1);
+        }
+    }
+    segs.sort_by(|x, y| {
+        x.iter()
+            .flatten()
+            .zip(y.iter().flatten())
+            .map(|(a, b)| a.total_cmp(b))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    segs.dedup();
+    Cut { rings: out, segments: segs }
+}

@@ -1,0 +1,54 @@
+//! The design stage (paper §4.1, §6, §7): printable solids from pieces.
+//!
+//! This crate holds the geometric core the stage is assembled from:
+//!
+//! * [`solid`]: 2.5D solids closed by construction ([`extrude`] a footprint
+//!   between a bottom and a top [`Surface`]), and the simple surfaces
+//!   ([`Flat`], [`Offset`]); [`tin`]: the terrain surface ([`TinSurface`]).
+//! * [`footprint`] (cleaning footprint rings), [`cut`] (cutting the surfaces'
+//!   breaklines at the footprint boundary), [`planar`] (the 2D constrained
+//!   triangulation of a footprint), [`seggrid`] (a spatial index of segments).
+//! * [`check`]: the project's mesh checker, run on every output piece.
+//! * [`stl`] and [`threemf`]: the output formats.
+
+pub mod check;
+pub mod cut;
+pub mod footprint;
+pub mod planar;
+pub mod seggrid;
+pub mod solid;
+pub mod stl;
+pub mod threemf;
+pub mod tin;
+
+pub use check::{check, MeshReport};
+pub use solid::{extrude, ExtrudeOptions, Flat, Offset, Solid, Surface};
+pub use tin::TinSurface;
+
+/// Why a solid could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    /// The footprint polygon is unusable (empty, not finite, self-touching).
+    #[error("invalid piece footprint: {0}")]
+    BadFootprint(String),
+    /// The top is not at least the minimum thickness above the bottom somewhere.
+    #[error(
+        "the piece is too thin at ({x:.3}, {y:.3}) mm: top {top:.4} mm, bottom {bottom:.4} mm, \
+         minimum thickness {min:.4} mm"
+    )]
+    TooThin {
+        /// Model x (mm) of the offending vertex.
+        x: f64,
+        /// Model y (mm) of the offending vertex.
+        y: f64,
+        /// Top height there (mm).
+        top: f64,
+        /// Bottom height there (mm).
+        bottom: f64,
+        /// The required minimum thickness (mm).
+        min: f64,
+    },
+    /// The 2D triangulation failed (degenerate input the cleaning did not catch).
+    #[error("triangulating the piece footprint failed: {0}")]
+    Triangulation(String),
+}
