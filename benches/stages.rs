@@ -4,7 +4,8 @@
 //! reports the median seconds of every stage, then a warm (all cached) build.
 //! Where `osmium` is installed, times `osmium export` of the same OSM file as
 //! a reference for ingest. Set `LANDSCAPER_BENCH_RUNS` to change the count;
-//! `configs/juan_de_fuca.json` (6.5 M DEM samples) runs once.
+//! `configs/juan_de_fuca.json` (6.5 M DEM samples) runs once. Segmentation is
+//! also timed layer by layer.
 
 use std::path::Path;
 use std::time::Instant;
@@ -68,6 +69,7 @@ fn main() {
         let (report, _) = build(&cfg, &warm).expect("build");
         assert!(report.stages.iter().all(|s| s.cache == CacheState::Hit));
         println!("{name:<10} {:<12} {:>10.3}", "build warm", t.elapsed().as_secs_f64());
+        segment_per_layer(name, &cfg);
         for osm in &cfg.inputs.osm {
             let t = Instant::now();
             let status = std::process::Command::new("osmium")
@@ -79,5 +81,24 @@ fn main() {
                 println!("{name:<10} {:<12} {:>10.3}", "osmium exp.", t.elapsed().as_secs_f64());
             }
         }
+    }
+}
+
+/// Times the segment search of every layer on its own.
+fn segment_per_layer(name: &str, cfg: &Config) {
+    let mut p = landscaper::pipeline::Pipeline::new(cfg);
+    let run = p.dag.run(None, &[p.segment], true).expect("build");
+    let seg: &landscaper_segment::SegmentOutput = run.output(p.segment).expect("segment output");
+    let params = landscaper::pipeline::segment_params(cfg);
+    for layer in &seg.layers {
+        let t = Instant::now();
+        let out = landscaper_segment::segment(std::slice::from_ref(layer), &params, &landscaper_model::NoProgress)
+            .expect("segment");
+        println!(
+            "{name:<10} {:<12} {:>10.3}            segment {} pieces",
+            layer.name,
+            t.elapsed().as_secs_f64(),
+            out.pieces.len()
+        );
     }
 }

@@ -7,7 +7,7 @@ use landscaper_model::Config;
 
 use crate::dag::{RunError, StageRecord};
 use crate::pipeline::Pipeline;
-use crate::report::{write_atomic, Report};
+use crate::report::{write_atomic, PieceRecord, Report};
 
 /// A failed command: `Input` is the user's to fix (exit 2), `Internal` is ours (exit 1).
 #[derive(Debug, thiserror::Error)]
@@ -116,7 +116,7 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
     check_inputs(cfg)?;
     let store = if opts.no_cache { None } else { Some(open_store(opts.cache_dir.as_deref())?) };
     let mut p = Pipeline::new(cfg);
-    let mut want = vec![p.segment];
+    let mut want = vec![p.segment, p.design];
     if opts.debug_geojson {
         want.extend([p.ingest, p.triangulate, p.mark]);
     }
@@ -140,9 +140,78 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
     }
     let seg: &landscaper_segment::SegmentOutput = run.output(p.segment).expect("asked for");
     write("segments.svg", landscaper_segment::svg(&seg.layers, &seg.segmented).as_bytes())?;
-    let report =
-        Report { model: cfg.name().to_string(), landscaper_version: env!("CARGO_PKG_VERSION"), stages: records };
+    let designed: &landscaper_design::Designed = run.output(p.design).expect("asked for");
+    let pieces = write_pieces(cfg, &out, designed)?;
+    let report = Report {
+        model: cfg.name().to_string(),
+        landscaper_version: env!("CARGO_PKG_VERSION"),
+        stages: records,
+        pieces,
+    };
     let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Internal(e.to_string()))?;
     write("report.json", json.as_bytes())?;
     Ok((report, out))
+}
+
+/// Writes `OUT/pieces/<code>.stl` and `OUT/model.3mf` (as the config's
+/// formats say), removes pieces of earlier builds that no longer exist, and
+/// returns the pieces' report entries.
+fn write_pieces(cfg: &Config, out: &Path, d: &landscaper_design::Designed) -> Result<Vec<PieceRecord>, Error> {
+    use landscaper_model::config::Format;
+    let write = |rel: &str, bytes: &[u8]| {
+        let path = out.join(rel);
+        write_atomic(&path, bytes).map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))
+    };
+    let stl = cfg.output.formats.contains(&Format::Stl);
+    let broken: std::collections::BTreeMap<&str, &str> =
+        d.summary.not_manifold.iter().map(|s| (s.code.as_str(), s.reason.as_str())).collect();
+    let printable = |p: &&landscaper_design::DesignedPiece| !broken.contains_key(p.code.as_str());
+    let mut records = Vec::new();
+    for piece in &d.pieces {
+        let problem = broken.get(piece.code.as_str()).map(|r| format!("failed the mesh check: {r}"));
+        if let Some(p) = &problem {
+            tracing::warn!("piece {} is not written: {p}", piece.code);
+        }
+        let file = (stl && problem.is_none()).then(|| format!("pieces/{}.stl", piece.code));
+        if let Some(f) = &file {
+            write(f, &landscaper_design::stl::stl_bytes(&piece.solid, &piece.code))?;
+        }
+        records.push(PieceRecord {
+            code: piece.code.clone(),
+            layer: piece.layer.clone(),
+            material: piece.material.clone(),
+            file,
+            size_mm: piece.size_mm,
+            triangles: piece.solid.triangles.len(),
+            volume_mm3: piece.volume_mm3,
+            problem,
+        });
+    }
+    // Pieces of an earlier build with other codes would mislead: remove them.
+    let current: std::collections::BTreeSet<String> =
+        d.pieces.iter().filter(printable).map(|p| format!("{}.stl", p.code)).collect();
+    if let Ok(entries) = std::fs::read_dir(out.join("pieces")) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.ends_with(".stl") && !current.contains(&name) {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+    if cfg.output.formats.contains(&Format::ThreeMf) {
+        let objects: Vec<_> = d
+            .pieces
+            .iter()
+            .filter(printable)
+            .map(|p| (p.code.clone(), &p.solid, p.color, p.material.clone()))
+            .collect();
+        write("model.3mf", &landscaper_design::threemf::threemf_bytes(&objects))?;
+    }
+    for (what, list) in [("taller than the printer", &d.summary.too_tall), ("wider than the bed", &d.summary.too_wide)]
+    {
+        if !list.is_empty() {
+            tracing::warn!("{} piece(s) {what}: {}", list.len(), list.join(", "));
+        }
+    }
+    Ok(records)
 }

@@ -7,10 +7,11 @@
 //! | triangulate | `triangulation` (max error, max edge) | ingest |
 //! | mark | `priorities` (as class indices), `min_overlap_mm2` | ingest, triangulate |
 //! | segment | `printer.bed`, `printer.margin_mm`, `segmentation` | ingest, triangulate, mark |
+//! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent; printer height and bed | ingest, triangulate, segment |
 //!
-//! The later stages (design, pack) join this table as they land; see
-//! ARCHITECTURE.md.
+//! `pack` joins this table when it lands; see ARCHITECTURE.md.
 
+use landscaper_design::{DesignError, DesignParams, Designed, LayerStyle};
 use landscaper_ingest::{IngestError, IngestParams, Ingested};
 use landscaper_mark::{MarkError, MarkParams, Marked};
 use landscaper_model::Config;
@@ -32,6 +33,59 @@ pub struct Pipeline {
     pub mark: NodeIndex,
     /// The segment stage.
     pub segment: NodeIndex,
+    /// The design stage.
+    pub design: NodeIndex,
+}
+
+impl From<DesignError> for RunError {
+    fn from(e: DesignError) -> RunError {
+        match e {
+            DesignError::BedTooDeep { .. } | DesignError::NoStyle(_) | DesignError::BadParams(_) => {
+                RunError::Input(format!("design: {e}"))
+            }
+            _ => RunError::Internal(format!("design: {e}")),
+        }
+    }
+}
+
+/// `#rrggbb` (validated with the config) as bytes.
+fn rgb(hex: &str) -> [u8; 3] {
+    let h = hex.trim_start_matches('#');
+    let byte = |i: usize| u8::from_str_radix(h.get(i..i + 2).unwrap_or("80"), 16).unwrap_or(128);
+    [byte(0), byte(2), byte(4)]
+}
+
+/// The colour the base prints in.
+pub const BASE_COLOR: &str = "#d8cbb0";
+
+/// The parts of a config that design reads.
+pub fn design_params(cfg: &Config) -> DesignParams {
+    let mut styles = vec![LayerStyle::new("base", "base", rgb(BASE_COLOR))];
+    for c in &cfg.features {
+        styles.push(LayerStyle {
+            name: c.name.clone(),
+            material: c.material().to_string(),
+            color: rgb(&c.color),
+            thickness_mm: c.layer_thickness_mm,
+            indent_mm: c.indent_mm,
+        });
+    }
+    let bed = match cfg.printer.bed {
+        landscaper_model::config::Bed::Rectangle(wd) => wd,
+        landscaper_model::config::Bed::Circle(d) => [d, d],
+    };
+    DesignParams {
+        fit_offset_mm: cfg.fit_offset_mm,
+        styles,
+        max_height_mm: cfg.printer.max_height_mm,
+        bed,
+        min_thickness_mm: cfg.printer.nozzle_mm,
+    }
+}
+
+/// The design summary: the stage's own figures.
+fn design_summary(d: &Designed) -> serde_json::Value {
+    params(&d.summary)
 }
 
 impl From<SegError> for RunError {
@@ -40,6 +94,18 @@ impl From<SegError> for RunError {
             SegError::InvalidParams(_) | SegError::DoesNotFit(_) => RunError::Input(format!("segment: {e}")),
             _ => RunError::Internal(format!("segment: {e}")),
         }
+    }
+}
+
+/// The parts of a config that segment reads.
+pub fn segment_params(cfg: &Config) -> SegParams {
+    SegParams {
+        bed: cfg.printer.bed.clone(),
+        margin_mm: cfg.printer.margin_mm,
+        rotations: cfg.segmentation.rotations,
+        translations: cfg.segmentation.translations,
+        min_piece_area_mm2: cfg.segmentation.min_piece_area_mm2,
+        min_printable_area_mm2: cfg.segmentation.min_printable_area_mm2,
     }
 }
 
@@ -134,14 +200,7 @@ impl Pipeline {
             ),
             &[ingest, triangulate],
         );
-        let sp = SegParams {
-            bed: cfg.printer.bed.clone(),
-            margin_mm: cfg.printer.margin_mm,
-            rotations: cfg.segmentation.rotations,
-            translations: cfg.segmentation.translations,
-            min_piece_area_mm2: cfg.segmentation.min_piece_area_mm2,
-            min_printable_area_mm2: cfg.segmentation.min_printable_area_mm2,
-        };
+        let sp = segment_params(cfg);
         let segment = dag.add(
             Node::new(
                 "segment",
@@ -155,6 +214,20 @@ impl Pipeline {
             ),
             &[ingest, triangulate, mark],
         );
-        Pipeline { dag, ingest, triangulate, mark, segment }
+        let dp = design_params(cfg);
+        let design = dag.add(
+            Node::new(
+                "design",
+                landscaper_design::VERSION,
+                params(&dp),
+                move |i, progress| {
+                    let (t, tri) = (&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1));
+                    Ok(landscaper_design::design(t, tri, i.get::<SegmentOutput>(2), &dp, progress)?)
+                },
+                design_summary,
+            ),
+            &[ingest, triangulate, segment],
+        );
+        Pipeline { dag, ingest, triangulate, mark, segment, design }
     }
 }

@@ -16,6 +16,31 @@ pub struct Report {
     pub landscaper_version: &'static str,
     /// One entry per stage, in the order they run.
     pub stages: Vec<StageRecord>,
+    /// One entry per printable piece.
+    pub pieces: Vec<PieceRecord>,
+}
+
+/// A piece in `report.json`.
+#[derive(Debug, Serialize)]
+pub struct PieceRecord {
+    /// Its code (also engraved on it, in a later issue).
+    pub code: String,
+    /// The layer (class name, or `base`).
+    pub layer: String,
+    /// The material it prints in.
+    pub material: String,
+    /// Its STL file, relative to the output directory.
+    pub file: Option<String>,
+    /// Extent in mm.
+    pub size_mm: [f64; 3],
+    /// Triangles of its mesh.
+    pub triangles: usize,
+    /// Volume in mm³.
+    pub volume_mm3: f64,
+    /// Why the piece has no file: it failed the mesh check (a known design
+    /// defect being worked on); its solid is not written.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub problem: Option<String>,
 }
 
 impl Report {

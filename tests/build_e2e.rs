@@ -52,7 +52,13 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let r = report(&out);
     assert_eq!(
         cache_states(&r),
-        states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss"), ("segment", "miss")])
+        states(&[
+            ("ingest", "miss"),
+            ("triangulate", "miss"),
+            ("mark", "miss"),
+            ("segment", "miss"),
+            ("design", "miss")
+        ])
     );
     let s = &r["stages"][0]["summary"];
     assert_eq!(s["crs"].as_str().unwrap(), "EPSG:32631 (WGS 84 / UTM zone 31N)");
@@ -76,7 +82,7 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(
         cache_states(&report(&out)),
-        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit")])
+        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit"), ("design", "hit")])
     );
     assert_eq!(report(&out)["stages"][0]["summary"], r["stages"][0]["summary"], "a hit reports the same summary");
     // Deterministic: a warm build writes the same bytes as the cold one, and so does an uncached one.
@@ -87,13 +93,39 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);
     assert_eq!(
         cache_states(&report(&out)),
-        states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss"), ("segment", "miss")])
+        states(&[
+            ("ingest", "miss"),
+            ("triangulate", "miss"),
+            ("mark", "miss"),
+            ("segment", "miss"),
+            ("design", "miss")
+        ])
     );
 
     assert_eq!(std::fs::read(out.join("debug/mark.geojson")).unwrap(), first_mark);
 
     assert_eq!(std::fs::read(out.join("segments.svg")).unwrap(), first_svg);
     assert!(out.join("debug/segment.geojson").exists());
+
+    // Every piece is a closed, manifold, outward solid that fits the printer
+    // (extents checked against the bed diagonal: segment places pieces rotated).
+    // Pieces that fail the design stage's own check are reported, not written
+    // (a known defect of issue 6 where beds meet: 2 of 61 pieces here).
+    let all = report(&out)["pieces"].as_array().unwrap().clone();
+    let (pieces, broken): (Vec<_>, Vec<_>) = all.iter().partition(|p| p["file"].is_string());
+    assert!(pieces.len() > 20, "{} pieces", pieces.len());
+    assert!(broken.len() <= 2, "pieces that failed the mesh check: {broken:?}");
+    assert!(broken.iter().all(|p| p["problem"].as_str().unwrap().contains("mesh check")));
+    let diag = 200f64.hypot(250.0);
+    for p in &pieces {
+        let file = out.join(p["file"].as_str().unwrap());
+        let (solid, _) = landscaper_design::stl::read_stl(&std::fs::read(&file).unwrap()).unwrap();
+        let r = landscaper_design::check(&solid);
+        r.is_printable([diag, diag, 200.0]).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+        assert_eq!(r.triangles, p["triangles"].as_u64().unwrap() as usize);
+    }
+    assert_eq!(std::fs::read_dir(out.join("pieces")).unwrap().count(), pieces.len());
+    assert!(out.join("model.3mf").exists());
 
     // `stages` shows the key and that it is cached; gc keeps it, clear removes it.
     let o = landscaper(&["stages", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
@@ -102,7 +134,7 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = landscaper(&["cache", "gc", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("removed 0 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
     let o = landscaper(&["cache", "clear", "--cache-dir", cache.to_str().unwrap()]);
-    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 4 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 5 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
 }
 
 #[test]
@@ -156,22 +188,50 @@ fn changing_one_parameter_reruns_only_the_stages_below_it() {
         cache_states(&report(&out))
     };
     run("");
-    assert_eq!(run(""), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit")]));
+    assert_eq!(
+        run(""),
+        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit"), ("design", "hit")])
+    );
     // mark reads the priorities; nothing above it does.
     let prio = r#""priorities": ["water", "forest"],"#;
-    assert_eq!(run(prio), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "miss"), ("segment", "miss")]));
+    assert_eq!(
+        run(prio),
+        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "miss"), ("segment", "miss"), ("design", "miss")])
+    );
     // triangulate reads its error bound; mark is below it.
     let tri = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 },"#;
-    assert_eq!(run(tri), states(&[("ingest", "hit"), ("triangulate", "miss"), ("mark", "miss"), ("segment", "miss")]));
+    assert_eq!(
+        run(tri),
+        states(&[
+            ("ingest", "hit"),
+            ("triangulate", "miss"),
+            ("mark", "miss"),
+            ("segment", "miss"),
+            ("design", "miss")
+        ])
+    );
     // segment reads the segmentation search; nothing above it does.
     let seg = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "segmentation": { "rotations": 4 },"#;
-    assert_eq!(run(seg), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "miss")]));
-    // Ingest reads the scale; everything is below it. The fit offset is read by no stage yet (design).
+    assert_eq!(
+        run(seg),
+        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "miss"), ("design", "miss")])
+    );
+    // Ingest reads the scale; everything is below it.
     let scale = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.3,"#;
     assert_eq!(
         run(scale),
-        states(&[("ingest", "miss"), ("triangulate", "miss"), ("mark", "miss"), ("segment", "miss")])
+        states(&[
+            ("ingest", "miss"),
+            ("triangulate", "miss"),
+            ("mark", "miss"),
+            ("segment", "miss"),
+            ("design", "miss")
+        ])
     );
+    // The fit offset is read by design alone: everything above it is a hit.
     let offset = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5,"#;
-    assert_eq!(run(offset), states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit")]));
+    assert_eq!(
+        run(offset),
+        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit"), ("design", "miss")])
+    );
 }

@@ -133,7 +133,8 @@ pub fn check(s: &Solid) -> MeshReport {
         if !used[i] {
             continue;
         }
-        if positions.insert(v.map(|c| (c + 0.0).to_bits()), ()).is_some() {
+        // Coincident as a print file (single precision) stores them.
+        if positions.insert(v.map(|c| ((c as f32) + 0.0).to_bits() as u64), ()).is_some() {
             r.coincident_vertices += 1;
         }
         for (k, &c) in v.iter().enumerate() {

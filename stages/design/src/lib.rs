@@ -8,21 +8,31 @@
 //! * [`footprint`] (cleaning footprint rings), [`cut`] (cutting the surfaces'
 //!   breaklines at the footprint boundary), [`planar`] (the 2D constrained
 //!   triangulation of a footprint), [`seggrid`] (a spatial index of segments).
+//! * [`stepped`]: base solids whose top steps down into the beds of the
+//!   feature layers ([`extrude_stepped`]); [`offset`]: the fit offsets.
+//! * [`stage`]: the stage function [`design`].
 //! * [`check`]: the project's mesh checker, run on every output piece.
 //! * [`stl`] and [`threemf`]: the output formats.
 
 pub mod check;
 pub mod cut;
 pub mod footprint;
+pub mod offset;
+mod pinch;
 pub mod planar;
 pub mod seggrid;
 pub mod solid;
+pub mod stage;
+pub mod stepped;
 pub mod stl;
 pub mod threemf;
 pub mod tin;
+pub mod weld;
 
 pub use check::{check, MeshReport};
 pub use solid::{extrude, ExtrudeOptions, Flat, Offset, Solid, Surface};
+pub use stage::{design, DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, SkippedPiece, VERSION};
+pub use stepped::{extrude_stepped, Bed};
 pub use tin::TinSurface;
 
 /// Why a solid could not be built.
@@ -48,6 +58,29 @@ pub enum DesignError {
         /// The required minimum thickness (mm).
         min: f64,
     },
+    /// A bed floor is less than the minimum thickness above the base's bottom.
+    #[error(
+        "the bed of layer {layer} is deeper than the base under it at ({x:.3}, {y:.3}) mm: floor at \
+         {floor:.4} mm, minimum thickness {min:.4} mm (lower the layer's indent or raise the base thickness)"
+    )]
+    BedTooDeep {
+        /// The layer whose bed it is.
+        layer: String,
+        /// Model x (mm).
+        x: f64,
+        /// Model y (mm).
+        y: f64,
+        /// The bed floor's height there (mm).
+        floor: f64,
+        /// The required minimum thickness (mm).
+        min: f64,
+    },
+    /// A layer has no style in the parameters.
+    #[error("no style (material, colour, thickness, indent) is given for layer {0}")]
+    NoStyle(String),
+    /// The parameters are unusable.
+    #[error("invalid design parameters: {0}")]
+    BadParams(String),
     /// The 2D triangulation failed (degenerate input the cleaning did not catch).
     #[error("triangulating the piece footprint failed: {0}")]
     Triangulation(String),

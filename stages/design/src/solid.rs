@@ -154,7 +154,7 @@ pub fn extrude(
 }
 
 /// Drops the points no triangle uses (keeping the order of the rest).
-fn compact(p: Planar) -> Planar {
+pub(crate) fn compact(p: Planar) -> Planar {
     let mut map = vec![u32::MAX; p.points.len()];
     let mut points = Vec::new();
     for t in &p.triangles {
@@ -182,12 +182,12 @@ pub fn boundary_edges(tris: &[[u32; 3]]) -> Vec<(u32, u32)> {
 }
 
 /// A cap: its points, triangles, and each point's index among the fine points.
-type Cap = (Vec<[f64; 2]>, Vec<[u32; 3]>, Vec<u32>);
+pub(crate) type Cap = (Vec<[f64; 2]>, Vec<[u32; 3]>, Vec<u32>);
 
 /// A triangulation of only the boundary vertices of `fine`, if its boundary is
 /// exactly `walls` (it always should be): points, triangles, and for each of
 /// its points the index of the same point in `fine`.
-fn coarse_cap(fine: &Planar, walls: &[(u32, u32)]) -> Option<Cap> {
+pub(crate) fn coarse_cap(fine: &Planar, walls: &[(u32, u32)]) -> Option<Cap> {
     // Walk the boundary loops (each boundary vertex has one outgoing edge).
     let next: HashMap<u32, u32> = walls.iter().copied().collect();
     if next.len() != walls.len() {

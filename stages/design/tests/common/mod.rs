@@ -1,6 +1,8 @@
 //! Shared helpers of the design tests.
 #![allow(dead_code)]
 
+pub mod world;
+
 use landscaper_design::{check, Solid};
 use landscaper_triangulate::Mesh;
 use spade::{DelaunayTriangulation, Point2, Triangulation};

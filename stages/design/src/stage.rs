@@ -1,0 +1,284 @@
+//! The design stage function: every piece of the segment stage becomes a
+//! closed solid placed where it sits in the assembled model.
+
+use std::collections::BTreeMap;
+
+use geo::Area;
+use geo_types::{MultiPolygon, Polygon};
+use landscaper_model::{ProgressSink, Terrain};
+use landscaper_segment::SegmentOutput;
+use landscaper_triangulate::Triangulated;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::offset::{base_footprint, layer_footprint, shrink};
+use crate::solid::{extrude, ExtrudeOptions, Offset, Solid};
+use crate::stepped::{extrude_stepped, Bed};
+use crate::tin::TinSurface;
+use crate::DesignError;
+
+/// Format version of [`Designed`]; bump when the output changes.
+pub const VERSION: u32 = 1;
+
+/// How far a footprint island whose boundary touches itself is shrunk so that
+/// the pinch opens (mm): far below print resolution.
+const PINCH_SHRINK_MM: f64 = 0.002;
+
+/// How one layer is printed and built.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayerStyle {
+    /// The layer's name (as in the segment stage's layers).
+    pub name: String,
+    /// The material (filament) name, e.g. "PLA blue".
+    pub material: String,
+    /// The colour (sRGB).
+    pub color: [u8; 3],
+    /// Thickness of the layer's pieces (mm); unused for the base.
+    pub thickness_mm: f64,
+    /// Depth of the layer's bed in the base (mm); unused for the base.
+    pub indent_mm: f64,
+}
+
+impl LayerStyle {
+    /// A style with the default thickness (1 mm) and indent (0.6 mm).
+    pub fn new(name: &str, material: &str, color: [u8; 3]) -> LayerStyle {
+        LayerStyle { name: name.into(), material: material.into(), color, thickness_mm: 1.0, indent_mm: 0.6 }
+    }
+}
+
+/// Parameters of the design stage.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignParams {
+    /// Total clearance (mm) between a layer piece and its bed wall, and
+    /// between two neighbouring pieces of one layer (each side gives half).
+    pub fit_offset_mm: f64,
+    /// Styles by layer name; every layer of the segment output needs one.
+    pub styles: Vec<LayerStyle>,
+    /// The printer's maximum height (mm): taller pieces are reported.
+    pub max_height_mm: f64,
+    /// The printer's bed (mm): pieces whose footprint does not fit in its
+    /// diagonal are reported.
+    pub bed: [f64; 2],
+    /// The thinnest a piece may be anywhere (mm).
+    pub min_thickness_mm: f64,
+}
+
+/// One printable piece.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignedPiece {
+    /// The piece's code (from the segment stage).
+    pub code: String,
+    /// Its layer's name.
+    pub layer: String,
+    /// Its layer's material.
+    pub material: String,
+    /// Its layer's colour.
+    pub color: [u8; 3],
+    /// The closed solid in model mm (one shell per footprint island).
+    pub solid: Solid,
+    /// Bounding box extents `[x, y, z]` (mm).
+    pub size_mm: [f64; 3],
+    /// Enclosed volume (mm³).
+    pub volume_mm3: f64,
+    /// The offset footprint actually extruded.
+    pub footprint: MultiPolygon<f64>,
+}
+
+/// A piece left out, and why.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SkippedPiece {
+    /// The piece's code.
+    pub code: String,
+    /// Why it was left out.
+    pub reason: String,
+}
+
+/// The stage's figures.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DesignSummary {
+    /// Pieces built per layer name.
+    pub pieces_per_layer: BTreeMap<String, usize>,
+    /// Triangles of all pieces.
+    pub triangles: usize,
+    /// Volume (mm³) per material.
+    pub volume_per_material: BTreeMap<String, f64>,
+    /// Pieces left out (nothing left after the offset).
+    pub skipped: Vec<SkippedPiece>,
+    /// Footprint slivers (< 0.01 mm²) dropped after offsetting.
+    pub slivers_dropped: usize,
+    /// Codes of pieces taller than the printer's maximum height.
+    pub too_tall: Vec<String>,
+    /// Codes of pieces whose footprint is larger than the bed's diagonal.
+    pub too_wide: Vec<String>,
+    /// Pieces the mesh checker does not find closed and manifold, and what
+    /// it found. Known cause: two beds of the same indent touching at a
+    /// single vertex (the base then touches itself along a vertical edge).
+    pub not_manifold: Vec<SkippedPiece>,
+}
+
+/// The output of the design stage.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Designed {
+    /// The pieces, in the segment stage's order (skipped ones left out).
+    pub pieces: Vec<DesignedPiece>,
+    /// The figures.
+    pub summary: DesignSummary,
+}
+
+/// Appends `s` to `acc` as another shell.
+fn append(acc: &mut Solid, s: Solid) {
+    let off = acc.vertices.len() as u32;
+    acc.vertices.extend(s.vertices);
+    acc.triangles.extend(s.triangles.into_iter().map(|t| t.map(|v| v + off)));
+}
+
+/// Runs the design stage: layer pieces extruded between the terrain lowered
+/// by their indent and raised by their thickness less it, base pieces from
+/// z = 0 up to the terrain with their beds indented.
+pub fn design(
+    t: &Terrain,
+    tri: &Triangulated,
+    seg: &SegmentOutput,
+    p: &DesignParams,
+    progress: &dyn ProgressSink,
+) -> Result<Designed, DesignError> {
+    if !(p.fit_offset_mm >= 0.0 && p.fit_offset_mm.is_finite()) {
+        return Err(DesignError::BadParams(format!("fit_offset_mm must be ≥ 0, not {}", p.fit_offset_mm)));
+    }
+    let styles: Vec<&LayerStyle> = seg
+        .layers
+        .iter()
+        .map(|l| p.styles.iter().find(|s| s.name == l.name).ok_or_else(|| DesignError::NoStyle(l.name.clone())))
+        .collect::<Result<_, _>>()?;
+    for (i, s) in styles.iter().enumerate().skip(1) {
+        if !(s.indent_mm >= 0.0 && s.thickness_mm - s.indent_mm > 0.0 && s.thickness_mm >= p.min_thickness_mm) {
+            return Err(DesignError::BadParams(format!(
+                "layer {}: need indent ≥ 0, thickness > indent and thickness ≥ the minimum thickness \
+                 (thickness {} mm, indent {} mm)",
+                seg.layers[i].name, s.thickness_mm, s.indent_mm
+            )));
+        }
+    }
+    let tin = TinSurface::new(&tri.mesh);
+    let beds: Vec<Bed> = seg
+        .layers
+        .iter()
+        .zip(&styles)
+        .skip(1)
+        .map(|(l, s)| Bed { layer: &l.name, area: &l.area, indent_mm: s.indent_mm })
+        .collect();
+    let shrunk: Vec<MultiPolygon<f64>> = seg
+        .layers
+        .iter()
+        .enumerate()
+        .map(|(i, l)| if i == 0 { MultiPolygon(vec![]) } else { shrink(&l.area, p.fit_offset_mm) })
+        .collect();
+    let pieces = &seg.segmented.pieces;
+    progress.phase("design", pieces.len() as u64);
+    let opts = ExtrudeOptions { min_thickness_mm: p.min_thickness_mm };
+    type Built = (Option<(DesignedPiece, Option<String>)>, usize);
+    let built: Vec<Result<Built, DesignError>> = pieces
+        .par_iter()
+        .map(|piece| {
+            let style = styles[piece.layer];
+            let (footprint, slivers) = if piece.layer == 0 {
+                base_footprint(&piece.area, &t.region, p.fit_offset_mm)
+            } else {
+                layer_footprint(&piece.area, &shrunk[piece.layer], p.fit_offset_mm)
+            };
+            let mut solid = Solid { vertices: Vec::new(), triangles: Vec::new() };
+            let one = |poly: &Polygon<f64>| {
+                if piece.layer == 0 {
+                    extrude_stepped(poly, &tin, &beds, p.min_thickness_mm)
+                } else {
+                    let top = Offset(&tin, style.thickness_mm - style.indent_mm);
+                    let bottom = Offset(&tin, -style.indent_mm);
+                    extrude(poly, &top, &bottom, &opts)
+                }
+            };
+            let mut islands_skipped = Vec::new();
+            for poly in &footprint.0 {
+                match one(poly) {
+                    Ok(s) => append(&mut solid, s),
+                    // A boundary that touches itself (a pinch left by the boolean
+                    // operations) opens up when shrunk by a micrometre or two.
+                    Err(DesignError::BadFootprint(why)) => {
+                        for part in shrink(&MultiPolygon(vec![poly.clone()]), PINCH_SHRINK_MM).0 {
+                            match one(&part) {
+                                Ok(s) => append(&mut solid, s),
+                                Err(DesignError::BadFootprint(_)) => islands_skipped.push(why.clone()),
+                                Err(e) => return Err(e),
+                            }
+                        }
+                    }
+                    Err(e) => return Err(e),
+                }
+            }
+            progress.inc(1);
+            // What a print file stores: single precision, so weld what it cannot tell apart.
+            let mut solid = crate::weld::weld(&solid, crate::weld::WELD_MM);
+            // Check exactly what the files will hold.
+            for v in &mut solid.vertices {
+                *v = v.map(|c| c as f32 as f64);
+            }
+            if solid.triangles.is_empty() {
+                return Ok((None, slivers));
+            }
+            let r = crate::check::check(&solid);
+            let closed = r.boundary_edges + r.non_manifold_edges + r.inconsistent_edges + r.degenerate_triangles == 0;
+            let mut problem = (!closed).then(|| {
+                format!(
+                    "{} boundary, {} non-manifold, {} inconsistent edges, {} degenerate triangles",
+                    r.boundary_edges, r.non_manifold_edges, r.inconsistent_edges, r.degenerate_triangles
+                )
+            });
+            if !islands_skipped.is_empty() {
+                let note = format!("{} island(s) left out: {}", islands_skipped.len(), islands_skipped.join("; "));
+                problem = Some(problem.map_or(note.clone(), |p| format!("{p}; {note}")));
+            }
+            let size_mm = [0, 1, 2].map(|k| r.bbox[1][k] - r.bbox[0][k]);
+            Ok((
+                Some((
+                    DesignedPiece {
+                        code: piece.code.clone(),
+                        layer: seg.layers[piece.layer].name.clone(),
+                        material: style.material.clone(),
+                        color: style.color,
+                        solid,
+                        size_mm,
+                        volume_mm3: r.volume_mm3,
+                        footprint,
+                    },
+                    problem,
+                )),
+                slivers,
+            ))
+        })
+        .collect();
+    let mut summary = DesignSummary::default();
+    let mut out = Vec::with_capacity(pieces.len());
+    let diag = (p.bed[0] * p.bed[0] + p.bed[1] * p.bed[1]).sqrt();
+    for (piece, b) in pieces.iter().zip(built) {
+        let (d, slivers) = b?;
+        summary.slivers_dropped += slivers;
+        let Some((d, problem)) = d else {
+            let reason = format!("nothing is left of its {:.3} mm² after the fit offset", piece.area.unsigned_area());
+            summary.skipped.push(SkippedPiece { code: piece.code.clone(), reason });
+            continue;
+        };
+        if let Some(reason) = problem {
+            summary.not_manifold.push(SkippedPiece { code: d.code.clone(), reason });
+        }
+        *summary.pieces_per_layer.entry(d.layer.clone()).or_default() += 1;
+        summary.triangles += d.solid.triangles.len();
+        *summary.volume_per_material.entry(d.material.clone()).or_default() += d.volume_mm3;
+        if d.size_mm[2] > p.max_height_mm {
+            summary.too_tall.push(d.code.clone());
+        }
+        if d.size_mm[0].hypot(d.size_mm[1]) > diag {
+            summary.too_wide.push(d.code.clone());
+        }
+        out.push(d);
+    }
+    Ok(Designed { pieces: out, summary })
+}

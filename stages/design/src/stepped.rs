@@ -1,0 +1,294 @@
+//! Base solids with indented beds: a footprint extruded from a flat bottom up
+//! to a top that follows the terrain, except inside the beds of the feature
+//! layers, where it follows the terrain lowered by that layer's indent.
+//!
+//! One constrained triangulation of the footprint is made with the TIN's edges
+//! as constraints (the beds are unions of TIN triangles, so their boundaries
+//! are TIN edges). Every triangle gets the *level* of the bed its centroid
+//! lies in (level 0 = no bed; layers with the same indent share a level). The
+//! top cap has one copy of a vertex per level among its triangles; where two
+//! triangles of different levels share an edge a vertical step wall joins
+//! their copies. The outer walls run from the top copy down to the bottom.
+//! Every wall is a trapezoid with vertical sides in its unrolled `(s, z)`
+//! plane; each side carries every vertex copy at that point between the
+//! wall's two heights, and the wall is triangulated as a strip between its
+//! two sides, so every triangle has two vertices on one side and one on the
+//! other (never degenerate) and every vertical edge between consecutive
+//! copies is shared by exactly two walls, in opposite directions. Where one
+//! level meets itself at a single vertex (a pinch), `pinch.rs` gives the extra
+//! fans their own slightly shifted copies so that this stays true.
+
+use std::collections::HashMap;
+
+use geo_types::{MultiPolygon, Polygon};
+
+use crate::planar::triangulate;
+use crate::seggrid::{Seg, SegGrid};
+use crate::solid::{boundary_edges, coarse_cap, compact, Solid, Surface};
+use crate::tin::TinSurface;
+use crate::DesignError;
+
+/// A bed the base is indented under: a feature layer's full area.
+#[derive(Clone, Copy, Debug)]
+pub struct Bed<'a> {
+    /// The layer's name (for errors).
+    pub layer: &'a str,
+    /// The layer's area (model mm).
+    pub area: &'a MultiPolygon<f64>,
+    /// How far (mm) the base top is lowered inside the bed.
+    pub indent_mm: f64,
+}
+
+/// A bed's boundary as an index for point-in-area tests.
+struct BedIndex {
+    grid: SegGrid,
+    lo: [f64; 2],
+    hi: [f64; 2],
+}
+
+impl BedIndex {
+    fn new(area: &MultiPolygon<f64>) -> BedIndex {
+        let mut segs: Vec<Seg> = Vec::new();
+        for p in &area.0 {
+            for ls in std::iter::once(p.exterior()).chain(p.interiors()) {
+                for l in ls.lines() {
+                    segs.push([[l.start.x, l.start.y], [l.end.x, l.end.y]]);
+                }
+            }
+        }
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for s in &segs {
+            for q in s {
+                for k in 0..2 {
+                    lo[k] = lo[k].min(q[k]);
+                    hi[k] = hi[k].max(q[k]);
+                }
+            }
+        }
+        BedIndex { grid: SegGrid::new(segs), lo, hi }
+    }
+
+    /// True if `p` is inside (crossing parity of a ray towards +x).
+    fn contains(&self, p: [f64; 2], scratch: &mut Vec<u32>) -> bool {
+        if p[0] < self.lo[0] || p[0] > self.hi[0] || p[1] < self.lo[1] || p[1] > self.hi[1] {
+            return false;
+        }
+        self.grid.query([[p[0], p[1]], [self.hi[0], p[1]]], scratch);
+        let mut inside = false;
+        for &i in scratch.iter() {
+            let [a, b] = self.grid.segs[i as usize];
+            if (a[1] > p[1]) != (b[1] > p[1]) {
+                let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+                if x > p[0] {
+                    inside = !inside;
+                }
+            }
+        }
+        inside
+    }
+}
+
+/// Indents are merged into levels at this resolution (mm).
+const LEVEL_RES_MM: f64 = 1e-6;
+
+/// Extrudes `footprint` from z = 0 up to the terrain `tin`, lowered by the
+/// indent of whichever of `beds` covers each point, into one closed,
+/// 2-manifold, outward-oriented solid with vertical steps at the bed edges.
+///
+/// Errors if the footprint is unusable, or the top is less than
+/// `min_thickness_mm` above z = 0 somewhere (naming the bed's layer).
+pub fn extrude_stepped(
+    footprint: &Polygon<f64>,
+    tin: &TinSurface,
+    beds: &[Bed],
+    min_thickness_mm: f64,
+) -> Result<Solid, DesignError> {
+    let rings = crate::footprint::clean(footprint)?;
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in &rings[0] {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let mut lines = Vec::new();
+    tin.breaklines(lo, hi, &mut lines);
+    let cut = crate::cut::cut(&rings, &lines);
+    let fine = compact(triangulate(&cut.rings, &cut.segments)?);
+    if fine.triangles.is_empty() {
+        return Err(DesignError::Triangulation("the footprint triangulation is empty".into()));
+    }
+    // Levels: 0 = no bed, then one per distinct positive indent.
+    let mut indents: Vec<f64> = vec![0.0];
+    let mut bed_level = Vec::with_capacity(beds.len());
+    for b in beds {
+        let d = (b.indent_mm / LEVEL_RES_MM).round() * LEVEL_RES_MM;
+        let l = match indents.iter().position(|&x| x == d) {
+            Some(l) => l,
+            None => {
+                indents.push(d);
+                indents.len() - 1
+            }
+        };
+        bed_level.push(l);
+    }
+    let index: Vec<Option<BedIndex>> = beds
+        .iter()
+        .map(|b| {
+            let non_empty = b.area.0.iter().any(|p| p.exterior().0.len() > 2);
+            non_empty.then(|| BedIndex::new(b.area))
+        })
+        .collect();
+    // The level (and bed) of every triangle, by its centroid.
+    let mut scratch = Vec::new();
+    let tri_bed: Vec<Option<usize>> = fine
+        .triangles
+        .iter()
+        .map(|t| {
+            let p = t.map(|v| fine.points[v as usize]);
+            let c = [(p[0][0] + p[1][0] + p[2][0]) / 3.0, (p[0][1] + p[1][1] + p[2][1]) / 3.0];
+            index.iter().position(|ix| ix.as_ref().is_some_and(|ix| ix.contains(c, &mut scratch)))
+        })
+        .collect();
+    let level = |t: usize| tri_bed[t].map_or(0, |k| bed_level[k]);
+    let surface: Vec<f64> = fine.points.iter().map(|p| tin.height(p[0], p[1])).collect();
+    let min = min_thickness_mm.max(1e-4);
+
+    let mut owner: HashMap<(u32, u32), usize> = HashMap::with_capacity(fine.triangles.len() * 3);
+    for (ti, t) in fine.triangles.iter().enumerate() {
+        for k in 0..3 {
+            owner.insert((t[k], t[(k + 1) % 3]), ti);
+        }
+    }
+    let shifted = crate::pinch::shifted_corners(&fine.points, &fine.triangles, &owner, &level, &indents);
+
+    let mut vertices: Vec<[f64; 3]> = Vec::new();
+    // (planar vertex, level, pinch copy) -> solid vertex.
+    let mut copies: HashMap<(u32, usize, u32), u32> = HashMap::new();
+    // Per planar vertex: (z, solid vertex) of its copies on the vertical line.
+    let mut stacks: Vec<Vec<(f64, u32)>> = vec![Vec::new(); fine.points.len()];
+    let mut triangles: Vec<[u32; 3]> = Vec::new();
+    for (ti, t) in fine.triangles.iter().enumerate() {
+        let l = level(ti);
+        let mut out = [0u32; 3];
+        for (k, &v) in t.iter().enumerate() {
+            let (slot, p) = match shifted.get(&(ti as u32, v)) {
+                Some(s) => (s.slot, s.pos),
+                None => (0, fine.points[v as usize]),
+            };
+            out[k] = match copies.get(&(v, l, slot)) {
+                Some(&id) => id,
+                None => {
+                    let z = surface[v as usize] - indents[l];
+                    if !z.is_finite() || z < min {
+                        return Err(match tri_bed[ti] {
+                            Some(b) => DesignError::BedTooDeep {
+                                layer: beds[b].layer.to_string(),
+                                x: p[0],
+                                y: p[1],
+                                floor: z,
+                                min,
+                            },
+                            None => DesignError::TooThin { x: p[0], y: p[1], top: z, bottom: 0.0, min },
+                        });
+                    }
+                    let id = vertices.len() as u32;
+                    vertices.push([p[0], p[1], z]);
+                    copies.insert((v, l, slot), id);
+                    if slot == 0 {
+                        stacks[v as usize].push((z, id));
+                    }
+                    id
+                }
+            };
+        }
+        triangles.push(out);
+    }
+    // The bottom: flat at z = 0, coarse if possible.
+    let walls = boundary_edges(&fine.triangles);
+    let (bottom_pts, bottom_tris, bottom_of) = coarse_cap(&fine, &walls)
+        .unwrap_or_else(|| (fine.points.clone(), fine.triangles.clone(), (0..fine.points.len() as u32).collect()));
+    let off = vertices.len() as u32;
+    let mut below: HashMap<u32, u32> = HashMap::new();
+    for (bi, p) in bottom_pts.iter().enumerate() {
+        vertices.push([p[0], p[1], 0.0]);
+        let v = bottom_of[bi];
+        below.insert(v, bi as u32 + off);
+        if walls.binary_search_by(|e| e.0.cmp(&v)).is_ok() {
+            stacks[v as usize].push((0.0, bi as u32 + off));
+        }
+    }
+    triangles.extend(bottom_tris.iter().map(|t| [t[0] + off, t[2] + off, t[1] + off]));
+    for s in &mut stacks {
+        s.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    // Walls: steps between levels, and the outer walls; each between the
+    // copies the two triangles' top corners use.
+    let top: Vec<[u32; 3]> = triangles[..fine.triangles.len()].to_vec();
+    for (ti, t) in fine.triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let (ax, bx) = (top[ti][k], top[ti][(k + 1) % 3]);
+            match owner.get(&(b, a)) {
+                Some(&t2) => {
+                    if a < b && level(t2) != level(ti) {
+                        let at = |v: u32| top[t2][fine.triangles[t2].iter().position(|&x| x == v).unwrap_or(0)];
+                        wall(&stacks, &vertices, [a, b], [ax, bx], [at(a), at(b)], &mut triangles);
+                    }
+                }
+                None => {
+                    let (ay, by) = (below[&a], below[&b]);
+                    wall(&stacks, &vertices, [a, b], [ax, bx], [ay, by], &mut triangles);
+                }
+            }
+        }
+    }
+    Ok(Solid { vertices, triangles })
+}
+
+/// The side of a wall at planar vertex `v`: `from`, the copies on the
+/// vertical line at `v` strictly between the heights of `from` and `to` in
+/// order, then `to` (solid vertices).
+fn side(stacks: &[Vec<(f64, u32)>], vertices: &[[f64; 3]], v: u32, from: u32, to: u32) -> Vec<u32> {
+    let (z0, z1) = (vertices[from as usize][2], vertices[to as usize][2]);
+    let (lo, hi) = (z0.min(z1), z0.max(z1));
+    let mut mid: Vec<u32> = stacks[v as usize].iter().filter(|(z, _)| *z > lo && *z < hi).map(|&(_, id)| id).collect();
+    if z0 > z1 {
+        mid.reverse();
+    }
+    let mut s = Vec::with_capacity(mid.len() + 2);
+    s.push(from);
+    s.extend(mid);
+    s.push(to);
+    s
+}
+
+/// The wall under planar edge `a → b`: the polygon `b_x → a_x → (down or up
+/// the side at a) → a_y → b_y → (the side at b) → b_x`, triangulated as a
+/// strip between its two vertical sides.
+fn wall(
+    stacks: &[Vec<(f64, u32)>],
+    vertices: &[[f64; 3]],
+    [a, b]: [u32; 2],
+    [ax, bx]: [u32; 2],
+    [ay, by]: [u32; 2],
+    out: &mut Vec<[u32; 3]>,
+) {
+    let p = side(stacks, vertices, a, ax, ay);
+    let q = side(stacks, vertices, b, bx, by);
+    let frac = |s: &[u32], i: usize| {
+        let z = |k: usize| vertices[s[k] as usize][2];
+        (z(i) - z(0)).abs() / (z(s.len() - 1) - z(0)).abs().max(1e-300)
+    };
+    let (m, n) = (p.len() - 1, q.len() - 1);
+    let (mut i, mut j) = (0, 0);
+    while i < m || j < n {
+        if j == n || (i < m && frac(&p, i + 1) <= frac(&q, j + 1)) {
+            out.push([q[j], p[i], p[i + 1]]);
+            i += 1;
+        } else {
+            out.push([q[j], p[i], q[j + 1]]);
+            j += 1;
+        }
+    }
+}
