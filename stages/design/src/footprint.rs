@@ -166,3 +166,19 @@ fn closest_approach(s: &Seg, t: &Seg) -> Option<[f64; 2]> {
     }
     None
 }
+
+/// The 2D bounding box `(lo, hi)` of some points; `([0, 0], [1, 1])` when
+/// there are none, so callers can always build a grid over it.
+pub fn bounds(points: impl IntoIterator<Item = [f64; 2]>) -> ([f64; 2], [f64; 2]) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in points {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    if lo[0] > hi[0] {
+        return ([0.0; 2], [1.0; 2]);
+    }
+    (lo, hi)
+}

@@ -20,19 +20,7 @@ pub struct SegGrid {
 impl SegGrid {
     /// Indexes `segs` with about one segment per cell.
     pub fn new(segs: Vec<Seg>) -> SegGrid {
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for s in &segs {
-            for p in s {
-                for k in 0..2 {
-                    lo[k] = lo[k].min(p[k]);
-                    hi[k] = hi[k].max(p[k]);
-                }
-            }
-        }
-        if segs.is_empty() {
-            lo = [0.0; 2];
-            hi = [1.0; 2];
-        }
+        let (lo, hi) = crate::footprint::bounds(segs.iter().flat_map(|s| s.iter().map(|p| [p[0], p[1]])));
         let ext = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9);
         let cells_per_side = ((segs.len() as f64).sqrt().ceil() as usize).clamp(1, 1024);
         let cell = ext / cells_per_side as f64 * 1.000_001;

@@ -98,13 +98,7 @@ pub fn extrude(
     opts: &ExtrudeOptions,
 ) -> Result<Solid, DesignError> {
     let rings = crate::footprint::clean(footprint)?;
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in &rings[0] {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (lo, hi) = crate::footprint::bounds(rings[0].iter().map(|p| [p[0], p[1]]));
     let mut top_lines = Vec::new();
     top.breaklines(lo, hi, &mut top_lines);
     let mut bottom_lines = Vec::new();

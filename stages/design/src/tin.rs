@@ -27,20 +27,10 @@ impl TinSurface {
     pub fn new(mesh: &Mesh) -> TinSurface {
         let vertices = mesh.vertices.clone();
         let triangles: Vec<[u32; 3]> = mesh.triangles.clone();
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for t in &triangles {
-            for &v in t {
-                let p = vertices[v as usize];
-                for k in 0..2 {
-                    lo[k] = lo[k].min(p[k]);
-                    hi[k] = hi[k].max(p[k]);
-                }
-            }
-        }
-        if triangles.is_empty() {
-            lo = [0.0; 2];
-            hi = [1.0; 2];
-        }
+        let (lo, hi) = crate::footprint::bounds(triangles.iter().flatten().map(|&v| {
+            let p = vertices[v as usize];
+            [p[0], p[1]]
+        }));
         let area = ((hi[0] - lo[0]) * (hi[1] - lo[1])).max(1e-12);
         let cell = (2.0 * area / triangles.len().max(1) as f64).sqrt().max((hi[0] - lo[0]).max(hi[1] - lo[1]) / 4096.0);
         let nx = ((hi[0] - lo[0]) / cell) as usize + 1;
