@@ -7,8 +7,12 @@ fn report(out: &std::path::Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap()
 }
 
-fn states(s: &[(&str, &str)]) -> Vec<(String, String)> {
-    s.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect()
+/// The stages in the order they run.
+const STAGES: [&str; 5] = ["ingest", "triangulate", "mark", "segment", "design"];
+
+/// The cache states when the first `k` stages hit and the rest rerun.
+fn hits(k: usize) -> Vec<(String, String)> {
+    STAGES.iter().enumerate().map(|(i, s)| (s.to_string(), if i < k { "hit" } else { "miss" }.to_string())).collect()
 }
 
 fn cache_states(r: &serde_json::Value) -> Vec<(String, String)> {
@@ -50,16 +54,7 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = build(&cfg, &out, &cache, &["--debug-geojson"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let r = report(&out);
-    assert_eq!(
-        cache_states(&r),
-        states(&[
-            ("ingest", "miss"),
-            ("triangulate", "miss"),
-            ("mark", "miss"),
-            ("segment", "miss"),
-            ("design", "miss")
-        ])
-    );
+    assert_eq!(cache_states(&r), hits(0));
     let s = &r["stages"][0]["summary"];
     assert_eq!(s["crs"].as_str().unwrap(), "EPSG:32631 (WGS 84 / UTM zone 31N)");
     // 0.06° × 0.05° at 42.5° N is 4.92 × 5.56 km; in UTM 31N the box is turned by
@@ -80,10 +75,7 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
 
     let o = build(&cfg, &out, &cache, &["--debug-geojson"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(
-        cache_states(&report(&out)),
-        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit"), ("design", "hit")])
-    );
+    assert_eq!(cache_states(&report(&out)), hits(5));
     assert_eq!(report(&out)["stages"][0]["summary"], r["stages"][0]["summary"], "a hit reports the same summary");
     // Deterministic: a warm build writes the same bytes as the cold one, and so does an uncached one.
     assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);
@@ -91,16 +83,7 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = build(&cfg, &out, &cache, &["--debug-geojson", "--no-cache"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);
-    assert_eq!(
-        cache_states(&report(&out)),
-        states(&[
-            ("ingest", "miss"),
-            ("triangulate", "miss"),
-            ("mark", "miss"),
-            ("segment", "miss"),
-            ("design", "miss")
-        ])
-    );
+    assert_eq!(cache_states(&report(&out)), hits(0));
 
     assert_eq!(std::fs::read(out.join("debug/mark.geojson")).unwrap(), first_mark);
 
@@ -188,50 +171,20 @@ fn changing_one_parameter_reruns_only_the_stages_below_it() {
         cache_states(&report(&out))
     };
     run("");
-    assert_eq!(
-        run(""),
-        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit"), ("design", "hit")])
-    );
+    assert_eq!(run(""), hits(5));
     // mark reads the priorities; nothing above it does.
     let prio = r#""priorities": ["water", "forest"],"#;
-    assert_eq!(
-        run(prio),
-        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "miss"), ("segment", "miss"), ("design", "miss")])
-    );
+    assert_eq!(run(prio), hits(2));
     // triangulate reads its error bound; mark is below it.
     let tri = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 },"#;
-    assert_eq!(
-        run(tri),
-        states(&[
-            ("ingest", "hit"),
-            ("triangulate", "miss"),
-            ("mark", "miss"),
-            ("segment", "miss"),
-            ("design", "miss")
-        ])
-    );
+    assert_eq!(run(tri), hits(1));
     // segment reads the segmentation search; nothing above it does.
     let seg = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "segmentation": { "rotations": 4 },"#;
-    assert_eq!(
-        run(seg),
-        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "miss"), ("design", "miss")])
-    );
+    assert_eq!(run(seg), hits(3));
     // Ingest reads the scale; everything is below it.
     let scale = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.3,"#;
-    assert_eq!(
-        run(scale),
-        states(&[
-            ("ingest", "miss"),
-            ("triangulate", "miss"),
-            ("mark", "miss"),
-            ("segment", "miss"),
-            ("design", "miss")
-        ])
-    );
+    assert_eq!(run(scale), hits(0));
     // The fit offset is read by design alone: everything above it is a hit.
     let offset = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5,"#;
-    assert_eq!(
-        run(offset),
-        states(&[("ingest", "hit"), ("triangulate", "hit"), ("mark", "hit"), ("segment", "hit"), ("design", "miss")])
-    );
+    assert_eq!(run(offset), hits(4));
 }
