@@ -7,7 +7,6 @@ use std::time::Instant;
 use geo_types::{MultiPolygon, Polygon};
 use landscaper_design::{check, design, DesignParams, LayerStyle};
 use landscaper_mark::{mark, MarkParams};
-use landscaper_model::config::Bed;
 use landscaper_model::NoProgress;
 use landscaper_segment::{run, SegParams};
 use landscaper_triangulate::synthetic::{bumpy, grid, poly, rect, terrain};
@@ -42,14 +41,7 @@ fn main() {
     let t0 = Instant::now();
     let tri = triangulate(&t, &TriParams::default(), &NoProgress).unwrap();
     let m = mark(&t, &tri, &MarkParams::default(), &NoProgress).unwrap();
-    let sp = SegParams {
-        bed: Bed::Rectangle([200.0, 250.0]),
-        margin_mm: 5.0,
-        rotations: 10,
-        translations: 10,
-        min_piece_area_mm2: 25.0,
-        min_printable_area_mm2: 1.0,
-    };
+    let sp = SegParams::default();
     let seg = run(&t, &tri, &m, &sp, &NoProgress).unwrap();
     println!(
         "inputs: {} TIN triangles, {} pieces, {:.2} s",

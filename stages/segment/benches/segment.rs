@@ -4,7 +4,6 @@
 
 use geo::Buffer;
 use geo_types::{coord, LineString, MultiLineString, MultiPolygon, Polygon};
-use landscaper_model::config::Bed;
 use landscaper_model::progress::NoProgress;
 use landscaper_segment::{segment, Layer, SegParams};
 use std::time::Instant;
@@ -91,14 +90,7 @@ fn buildings(rng: &mut Rng) -> MultiPolygon<f64> {
 
 fn main() {
     let mut rng = Rng(0x2545_F491_4F6C_DD1D);
-    let params = SegParams {
-        bed: Bed::Rectangle([200.0, 250.0]),
-        margin_mm: 5.0,
-        rotations: 10,
-        translations: 10,
-        min_piece_area_mm2: 25.0,
-        min_printable_area_mm2: 1.0,
-    };
+    let params = SegParams::default();
     let layers = vec![
         ("roads", "R", roads(&mut rng)),
         ("base-noisy", "B", noisy_with_holes(&mut rng)),

@@ -63,6 +63,22 @@ pub struct SegParams {
     pub min_printable_area_mm2: f64,
 }
 
+impl Default for SegParams {
+    /// The paper's printer (MakerGear M2: 200 × 250 mm bed, 5 mm margin) and
+    /// the config's defaults: 10 rotations × 10 × 10 translations, 25 mm²
+    /// smallest piece, 1 mm² smallest printable part.
+    fn default() -> Self {
+        SegParams {
+            bed: Bed::Rectangle([200.0, 250.0]),
+            margin_mm: 5.0,
+            rotations: 10,
+            translations: 10,
+            min_piece_area_mm2: 25.0,
+            min_printable_area_mm2: 1.0,
+        }
+    }
+}
+
 /// One layer to segment: a feature class's area or the base.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Layer {

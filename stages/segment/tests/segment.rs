@@ -37,14 +37,7 @@ fn layer(name: &str, code: &str, polys: Vec<Polygon<f64>>) -> Layer {
 
 /// The paper's printer: 200 × 250 mm, 5 mm margin → cell 190 mm.
 fn params() -> SegParams {
-    SegParams {
-        bed: Bed::Rectangle([200.0, 250.0]),
-        margin_mm: 5.0,
-        rotations: 10,
-        translations: 10,
-        min_piece_area_mm2: 25.0,
-        min_printable_area_mm2: 1.0,
-    }
+    SegParams::default()
 }
 
 fn l_shape() -> Polygon<f64> {

@@ -29,18 +29,7 @@ pub fn world() -> (Terrain, Triangulated, SegmentOutput) {
         &["water", "buildings", "forest"],
         vec![(0, mp(rect(20.0, 20.0, 45.0, 45.0))), (1, mp(rect(45.0, 20.0, 55.0, 30.0))), (2, mp(forest))],
     );
-    let tri = triangulate(&t, &TriParams::default(), &NoProgress).unwrap();
-    let m = mark(&t, &tri, &MarkParams::default(), &NoProgress).unwrap();
-    let sp = SegParams {
-        bed: Bed::Rectangle([60.0, 60.0]),
-        margin_mm: 5.0,
-        rotations: 3,
-        translations: 3,
-        min_piece_area_mm2: 25.0,
-        min_printable_area_mm2: 1.0,
-    };
-    let seg = run(&t, &tri, &m, &sp, &NoProgress).unwrap();
-    (t, tri, seg)
+    stages(t, Bed::Rectangle([60.0, 60.0]))
 }
 
 pub fn params(offset: f64) -> DesignParams {
@@ -76,16 +65,14 @@ pub fn pinched_world() -> (Terrain, Triangulated, SegmentOutput) {
             (2, mp(rect(40.0, 40.0, 45.0, 60.0))),
         ],
     );
+    stages(t, Bed::Rectangle([200.0, 250.0]))
+}
+
+/// Triangulate, mark and segment a test terrain (3 × 3 configurations, so the tests stay fast).
+fn stages(t: Terrain, bed: Bed) -> (Terrain, Triangulated, SegmentOutput) {
     let tri = triangulate(&t, &TriParams::default(), &NoProgress).unwrap();
     let m = mark(&t, &tri, &MarkParams::default(), &NoProgress).unwrap();
-    let sp = SegParams {
-        bed: Bed::Rectangle([200.0, 250.0]),
-        margin_mm: 5.0,
-        rotations: 3,
-        translations: 3,
-        min_piece_area_mm2: 25.0,
-        min_printable_area_mm2: 1.0,
-    };
+    let sp = SegParams { bed, rotations: 3, translations: 3, ..SegParams::default() };
     let seg = run(&t, &tri, &m, &sp, &NoProgress).unwrap();
     (t, tri, seg)
 }
