@@ -167,3 +167,33 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
+
+/// The edges of `s` that are not shared by exactly two oppositely oriented
+/// triangles, as `(from, to, number of triangles using it)`, sorted: for
+/// error messages and debugging, where [`check`] only counts them.
+pub fn bad_edges(s: &Solid) -> Vec<([f64; 3], [f64; 3], u32)> {
+    let mut edges: HashMap<(u32, u32), (u32, u32)> = HashMap::with_capacity(s.triangles.len() * 2);
+    for t in &s.triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let e = edges.entry((a.min(b), a.max(b))).or_insert((0, 0));
+            if a < b {
+                e.0 += 1;
+            } else {
+                e.1 += 1;
+            }
+        }
+    }
+    let mut out: Vec<([f64; 3], [f64; 3], u32)> = edges
+        .iter()
+        .filter(|(_, &(f, b))| !(f == 1 && b == 1))
+        .map(|(&(a, b), &(f, r))| (s.vertices[a as usize], s.vertices[b as usize], f + r))
+        .collect();
+    out.sort_by(|x, y| {
+        x.0.iter()
+            .chain(&x.1)
+            .zip(y.0.iter().chain(&y.1))
+            .fold(std::cmp::Ordering::Equal, |o, (p, q)| o.then(p.total_cmp(q)))
+    });
+    out
+}

@@ -5,7 +5,7 @@
 
 use std::collections::HashMap;
 
-use crate::footprint::{segments, Ring, EPS_MM};
+use crate::footprint::{segments, snap2, Ring, EPS_MM};
 use crate::seggrid::{Seg, SegGrid};
 
 /// The footprint rings refined at the breaklines, and the breakline pieces.
@@ -51,7 +51,7 @@ pub fn cut(rings: &[Ring], breaklines: &[Seg]) -> Cut {
     let mut near = Vec::new();
     let mut stops: Vec<(f64, [f64; 2])> = Vec::new();
     for e in breaklines {
-        let (p, q) = (e[0], e[1]);
+        let (p, q) = (snap2(e[0]), snap2(e[1]));
         if dist2(p, q) <= EPS_MM * EPS_MM {
             continue;
         }
@@ -99,7 +99,7 @@ pub fn cut(rings: &[Ring], breaklines: &[Seg]) -> Cut {
                 } else if dc.abs() <= EPS_MM {
                     stops.push((t, c));
                 } else {
-                    let x = [p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])];
+                    let x = snap2([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
                     let u = da / (da - dc);
                     splits[si as usize].push((u, x));
                     stops.push((t, x));

@@ -7,8 +7,6 @@ use geo_types::Polygon;
 use crate::seggrid::{point_segment_distance, Seg, SegGrid};
 use crate::DesignError;
 
-/// Coordinates are snapped to multiples of this (mm; 2^-20 ≈ 1 nm).
-pub const SNAP_MM: f64 = 1.0 / 1_048_576.0;
 
 /// Points closer than this (mm) to a segment or point count as on it. Larger
 /// than the f32 resolution of STL coordinates up to 1 m (6e-5 mm), so no two
@@ -18,9 +16,17 @@ pub const EPS_MM: f64 = 2e-4;
 /// A cleaned ring: not closed (the last point is not repeated), at least 3 points.
 pub type Ring = Vec<[f64; 2]>;
 
-/// Snaps a coordinate to the [`SNAP_MM`] grid.
+/// Snaps a coordinate to the nearest single-precision value: what STL and
+/// 3MF files store. Every planar vertex of a solid is snapped, so the files
+/// hold exactly the triangulated positions, and a triangle with three distinct
+/// snapped corners never collapses when written.
 pub fn snap(v: f64) -> f64 {
-    (v / SNAP_MM).round() * SNAP_MM
+    v as f32 as f64
+}
+
+/// [`snap`] of both coordinates.
+pub fn snap2(p: [f64; 2]) -> [f64; 2] {
+    [snap(p[0]), snap(p[1])]
 }
 
 /// Twice the signed area of a ring (positive = counter-clockwise).

@@ -67,10 +67,19 @@ pub(crate) fn shifted_corners(
             if fs.len() < 2 || !fs.iter().all(|f| f.local_max) {
                 continue;
             }
-            for (k, f) in fs.iter().enumerate().skip(1) {
-                if let Some(pos) = shift_into(points, tris, v, &f.tris) {
+            // Every fan but one gets a shifted copy: keep the first fan whose
+            // neighbours can all be shifted (a needle triangle leaves no room).
+            let shifts: Vec<Option<[f64; 2]>> = fs.iter().map(|f| shift_into(points, tris, v, &f.tris)).collect();
+            let keep = (0..fs.len()).find(|&k| (0..fs.len()).all(|j| j == k || shifts[j].is_some())).unwrap_or(0);
+            let mut slot = 0;
+            for (j, f) in fs.iter().enumerate() {
+                if j == keep {
+                    continue;
+                }
+                slot += 1;
+                if let Some(pos) = shifts[j] {
                     for &t in &f.tris {
-                        out.insert((t, v), Shifted { slot: k as u32, pos });
+                        out.insert((t, v), Shifted { slot, pos });
                     }
                 }
             }
@@ -149,7 +158,10 @@ fn shift_into(points: &[[f64; 2]], tris: &[[u32; 3]], v: u32, fan: &[u32]) -> Op
     }
     let mut s = SHIFT_MM.min(0.25 * reach);
     for _ in 0..8 {
-        let q = [p[0] + d[0] / len * s, p[1] + d[1] / len * s];
+        let q = crate::footprint::snap2([p[0] + d[0] / len * s, p[1] + d[1] / len * s]);
+        if q == p {
+            return None;
+        }
         let ok = fan.iter().all(|&t| {
             let tr = tris[t as usize].map(|x| if x == v { q } else { points[x as usize] });
             orient(tr[0], tr[1], tr[2]) > 1e-12

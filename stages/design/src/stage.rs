@@ -20,9 +20,9 @@ use crate::DesignError;
 /// Format version of [`Designed`]; bump when the output changes.
 pub const VERSION: u32 = 1;
 
-/// How far a footprint island whose boundary touches itself is shrunk so that
-/// the pinch opens (mm): far below print resolution.
-const PINCH_SHRINK_MM: f64 = 0.002;
+/// How far a footprint island whose boundary touches itself is shrunk, in
+/// turn, so that the pinch opens (mm): each far below print resolution.
+const PINCH_SHRINK_MM: [f64; 3] = [0.002, 0.01, 0.04];
 
 /// How one layer is printed and built.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -203,12 +203,23 @@ pub fn design(
                     // A boundary that touches itself (a pinch left by the boolean
                     // operations) opens up when shrunk by a micrometre or two.
                     Err(DesignError::BadFootprint(why)) => {
-                        for part in shrink(&MultiPolygon(vec![poly.clone()]), PINCH_SHRINK_MM).0 {
-                            match one(&part) {
-                                Ok(s) => append(&mut solid, s),
-                                Err(DesignError::BadFootprint(_)) => islands_skipped.push(why.clone()),
-                                Err(e) => return Err(e),
+                        let mut left = vec![poly.clone()];
+                        for d in PINCH_SHRINK_MM {
+                            let mut still = Vec::new();
+                            for part in shrink(&MultiPolygon(left), d).0 {
+                                match one(&part) {
+                                    Ok(s) => append(&mut solid, s),
+                                    Err(DesignError::BadFootprint(_)) => still.push(part),
+                                    Err(e) => return Err(e),
+                                }
                             }
+                            left = still;
+                            if left.is_empty() {
+                                break;
+                            }
+                        }
+                        if !left.is_empty() {
+                            islands_skipped.push(why.clone());
                         }
                     }
                     Err(e) => return Err(e),

@@ -89,7 +89,7 @@ impl BedIndex {
 }
 
 /// Indents are merged into levels at this resolution (mm).
-const LEVEL_RES_MM: f64 = 1e-6;
+const LEVEL_RES_MM: f64 = 1e-3;
 
 /// Extrudes `footprint` from z = 0 up to the terrain `tin`, lowered by the
 /// indent of whichever of `beds` covers each point, into one closed,

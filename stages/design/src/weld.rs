@@ -12,9 +12,10 @@ use std::collections::{BTreeMap, HashMap};
 
 use crate::solid::Solid;
 
-/// The default welding distance (mm): far below print resolution, far above
-/// single-precision rounding of model coordinates (about 3e-5 mm at 500 mm).
-pub const WELD_MM: f64 = 2e-4;
+/// The default welding distance (mm). Planar positions are already single
+/// precision ([`crate::footprint::snap`]), so this only merges vertices on one
+/// vertical line whose heights round to the same single-precision value.
+pub const WELD_MM: f64 = 1e-6;
 
 /// Merges vertices closer than `tol`, drops collapsed and cancelling
 /// triangles, and compacts the vertex list. Deterministic: a vertex always
@@ -118,10 +119,10 @@ mod tests {
 
     #[test]
     fn a_tiny_edge_collapses_and_the_mesh_stays_closed() {
-        // A tetrahedron whose apex is split into two vertices 1e-5 mm apart,
+        // A tetrahedron whose apex is split into two vertices 1e-7 mm apart,
         // with a sliver pair between them.
         let s = Solid {
-            vertices: vec![[0.0, 0.0, 0.0], [10.0, 0.0, 0.0], [0.0, 10.0, 0.0], [0.0, 0.0, 10.0], [0.0, 0.0, 10.00001]],
+            vertices: vec![[0.0, 0.0, 0.0], [10.0, 0.0, 0.0], [0.0, 10.0, 0.0], [0.0, 0.0, 10.0], [0.0, 0.0, 10.0000001]],
             triangles: vec![[0, 2, 1], [0, 1, 3], [1, 2, 4], [2, 0, 4], [1, 4, 3], [0, 3, 4]],
         };
         let w = weld(&s, WELD_MM);
