@@ -92,13 +92,11 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
 
     // Every piece is a closed, manifold, outward solid that fits the printer
     // (extents checked against the bed diagonal: segment places pieces rotated).
-    // Pieces that fail the design stage's own check are reported, not written
-    // (a known defect of issue 6 where beds meet: 2 of 61 pieces here).
+    // (tests/pieces_real.rs checks them with admesh and PrusaSlicer too.)
     let all = report(&out)["pieces"].as_array().unwrap().clone();
     let (pieces, broken): (Vec<_>, Vec<_>) = all.iter().partition(|p| p["file"].is_string());
     assert!(pieces.len() > 20, "{} pieces", pieces.len());
-    assert!(broken.len() <= 2, "pieces that failed the mesh check: {broken:?}");
-    assert!(broken.iter().all(|p| p["problem"].as_str().unwrap().contains("mesh check")));
+    assert!(broken.is_empty(), "pieces that failed the mesh check: {broken:?}");
     let diag = 200f64.hypot(250.0);
     for p in &pieces {
         let file = out.join(p["file"].as_str().unwrap());

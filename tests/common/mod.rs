@@ -50,3 +50,48 @@ pub fn andorra_config(extra: &str) -> Option<String> {
         osm.display().to_string()
     ))
 }
+
+/// Whether an external tool is installed. When it is not, the test using it
+/// is skipped with a note, except in CI (`CI` set), which installs it.
+pub fn tool(name: &str) -> bool {
+    if Command::new(name).arg("--help").output().is_ok() {
+        return true;
+    }
+    if std::env::var_os("CI").is_some() {
+        panic!("`{name}` is not installed, and CI must install it (.ci/run)");
+    }
+    eprintln!("note: `{name}` is not installed; skipping its checks (CI installs it)");
+    false
+}
+
+fn admesh_field(out: &str, key: &str) -> Option<i64> {
+    out.lines().find(|l| l.trim_start().starts_with(key))?.split(':').nth(1)?.split_whitespace().next()?.parse().ok()
+}
+
+/// Runs `admesh` and `prusa-slicer --info` (where installed) on every STL
+/// file given: admesh must find no unmatched edges and fix nothing, and
+/// PrusaSlicer must say `manifold = yes` for each.
+pub fn external_checks(stls: &[PathBuf]) {
+    if tool("admesh") {
+        for p in stls {
+            let out = Command::new("admesh").arg("--exact").arg(p).output().unwrap();
+            let text = String::from_utf8_lossy(&out.stdout);
+            assert!(out.status.success(), "{}: {text}", p.display());
+            for key in ["Total disconnected", "Degenerate facets", "Edges fixed", "Backwards edges", "Facets removed"] {
+                assert_eq!(admesh_field(&text, key), Some(0), "admesh on {}: {key} in\n{text}", p.display());
+            }
+        }
+    }
+    if tool("prusa-slicer") {
+        for chunk in stls.chunks(200) {
+            let out = Command::new("prusa-slicer")
+                .arg("--info")
+                .args(chunk)
+                .env("QT_QPA_PLATFORM", "offscreen")
+                .output()
+                .unwrap();
+            let text = String::from_utf8_lossy(&out.stdout);
+            assert_eq!(text.matches("manifold = yes").count(), chunk.len(), "prusa-slicer --info:\n{text}");
+        }
+    }
+}

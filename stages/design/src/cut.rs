@@ -32,6 +32,31 @@ fn key(p: [f64; 2]) -> (u64, u64) {
     (p[0].to_bits(), p[1].to_bits())
 }
 
+/// Merges points closer than [`EPS_MM`]: each point maps to the first point
+/// given near it, so no two vertices of a footprint triangulation are closer
+/// (the terrain's own vertices can be, where feature boundaries cross).
+#[derive(Default)]
+struct Merger {
+    cells: HashMap<(i64, i64), Vec<[f64; 2]>>,
+}
+
+impl Merger {
+    fn point(&mut self, p: [f64; 2]) -> [f64; 2] {
+        let c = ((p[0] / EPS_MM).floor() as i64, (p[1] / EPS_MM).floor() as i64);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                if let Some(list) = self.cells.get(&(c.0 + dx, c.1 + dy)) {
+                    if let Some(&q) = list.iter().find(|&&q| dist2(p, q) <= EPS_MM * EPS_MM) {
+                        return q;
+                    }
+                }
+            }
+        }
+        self.cells.entry(c).or_default().push(p);
+        p
+    }
+}
+
 /// Cuts `breaklines` at the boundary of the cleaned `rings`.
 pub fn cut(rings: &[Ring], breaklines: &[Seg]) -> Cut {
     if breaklines.is_empty() {
@@ -50,8 +75,14 @@ pub fn cut(rings: &[Ring], breaklines: &[Seg]) -> Cut {
     let mut pieces: Vec<Seg> = Vec::new();
     let mut near = Vec::new();
     let mut stops: Vec<(f64, [f64; 2])> = Vec::new();
+    let mut merge = Merger::default();
+    for r in rings {
+        for &p in r {
+            merge.point(p);
+        }
+    }
     for e in breaklines {
-        let (p, q) = (snap2(e[0]), snap2(e[1]));
+        let (p, q) = (merge.point(snap2(e[0])), merge.point(snap2(e[1])));
         if dist2(p, q) <= EPS_MM * EPS_MM {
             continue;
         }

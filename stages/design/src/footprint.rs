@@ -7,7 +7,6 @@ use geo_types::Polygon;
 use crate::seggrid::{point_segment_distance, Seg, SegGrid};
 use crate::DesignError;
 
-
 /// Points closer than this (mm) to a segment or point count as on it. Larger
 /// than the f32 resolution of STL coordinates up to 1 m (6e-5 mm), so no two
 /// distinct vertices of a solid collapse in an STL file.

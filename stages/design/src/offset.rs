@@ -2,6 +2,7 @@
 //! their bed walls and from their neighbours, base pieces only along the cuts
 //! between them, never along the region's outer boundary.
 
+use geo::algorithm::buffer::{BufferStyle, LineCap, LineJoin};
 use geo::{Area, BooleanOps, Buffer};
 use geo_types::{LineString, MultiLineString, MultiPolygon, Polygon};
 
@@ -22,13 +23,26 @@ pub fn drop_slivers(mp: MultiPolygon<f64>) -> (MultiPolygon<f64>, usize) {
     (MultiPolygon(kept), dropped)
 }
 
+/// The angle (radians) each segment of a round join or cap spans.
+const ARC_STEP: f64 = 0.05;
+
+/// The buffer style for a clearance of `d` mm: round joins and caps whose
+/// polygons circumscribe the true circles (their chords touch them), so the
+/// clearance is at least `d` everywhere and at most `d / cos(0.025)`, i.e.
+/// 0.13 µm more at 0.4 mm.
+fn clearance_style(d: f64) -> BufferStyle<f64> {
+    let r = d.abs() / (ARC_STEP / 2.0).cos();
+    BufferStyle::new(r.copysign(d)).line_join(LineJoin::Round(ARC_STEP)).line_cap(LineCap::Round(ARC_STEP))
+}
+
 /// Shrinks `mp` by `d` mm (a negative buffer: holes grow, round joins at
-/// reflex corners, so every removed point is within `d` of the boundary).
+/// reflex corners): every point left is at least `d` from the boundary, and
+/// every point of the new boundary at most 0.04 % more.
 pub fn shrink(mp: &MultiPolygon<f64>, d: f64) -> MultiPolygon<f64> {
     if d <= 0.0 {
         return mp.clone();
     }
-    mp.buffer(-d)
+    mp.buffer_with_style(clearance_style(-d))
 }
 
 /// The footprint of a layer piece: the piece shrunk by half the fit offset,
@@ -79,6 +93,6 @@ pub fn base_footprint(piece: &MultiPolygon<f64>, region: &Polygon<f64>, fit_offs
     if cuts.0.is_empty() || fit_offset <= 0.0 {
         return drop_slivers(piece.clone());
     }
-    let band = cuts.buffer(fit_offset / 2.0);
+    let band = cuts.buffer_with_style(clearance_style(fit_offset / 2.0));
     drop_slivers(piece.difference(&band))
 }

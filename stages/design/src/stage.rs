@@ -18,7 +18,7 @@ use crate::tin::TinSurface;
 use crate::DesignError;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 3;
 
 /// How far a footprint island whose boundary touches itself is shrunk, in
 /// turn, so that the pinch opens (mm): each far below print resolution.
@@ -82,6 +82,10 @@ pub struct DesignedPiece {
     pub volume_mm3: f64,
     /// The offset footprint actually extruded.
     pub footprint: MultiPolygon<f64>,
+    /// How much more than the fit offset (mm) some island of the footprint
+    /// was shrunk so that a point where its boundary touched itself opens
+    /// (0 for almost every piece; at most 0.04 mm).
+    pub pinch_shrink_mm: f64,
 }
 
 /// A piece left out, and why.
@@ -197,9 +201,15 @@ pub fn design(
                 }
             };
             let mut islands_skipped = Vec::new();
+            // What is actually extruded, and the most any island was shrunk.
+            let mut extruded: Vec<Polygon<f64>> = Vec::with_capacity(footprint.0.len());
+            let mut shrunk_mm = 0.0f64;
             for poly in &footprint.0 {
                 match one(poly) {
-                    Ok(s) => append(&mut solid, s),
+                    Ok(s) => {
+                        append(&mut solid, s);
+                        extruded.push(poly.clone());
+                    }
                     // A boundary that touches itself (a pinch left by the boolean
                     // operations) opens up when shrunk by a micrometre or two.
                     Err(DesignError::BadFootprint(why)) => {
@@ -208,7 +218,11 @@ pub fn design(
                             let mut still = Vec::new();
                             for part in shrink(&MultiPolygon(left), d).0 {
                                 match one(&part) {
-                                    Ok(s) => append(&mut solid, s),
+                                    Ok(s) => {
+                                        append(&mut solid, s);
+                                        extruded.push(part);
+                                        shrunk_mm = shrunk_mm.max(d);
+                                    }
                                     Err(DesignError::BadFootprint(_)) => still.push(part),
                                     Err(e) => return Err(e),
                                 }
@@ -258,7 +272,8 @@ pub fn design(
                         solid,
                         size_mm,
                         volume_mm3: r.volume_mm3,
-                        footprint,
+                        footprint: MultiPolygon(extruded),
+                        pinch_shrink_mm: shrunk_mm,
                     },
                     problem,
                 )),
@@ -273,7 +288,12 @@ pub fn design(
         let (d, slivers) = b?;
         summary.slivers_dropped += slivers;
         let Some((d, problem)) = d else {
-            let reason = format!("nothing is left of its {:.3} mm² after the fit offset", piece.area.unsigned_area());
+            let reason = format!(
+                "nothing is left of its {:.3} mm² after the {} mm fit offset: it is nowhere wider than the \
+                 offset (for a path layer, raise the class's min_width_mm above it)",
+                piece.area.unsigned_area(),
+                p.fit_offset_mm
+            );
             summary.skipped.push(SkippedPiece { code: piece.code.clone(), reason });
             continue;
         };

@@ -122,7 +122,13 @@ mod tests {
         // A tetrahedron whose apex is split into two vertices 1e-7 mm apart,
         // with a sliver pair between them.
         let s = Solid {
-            vertices: vec![[0.0, 0.0, 0.0], [10.0, 0.0, 0.0], [0.0, 10.0, 0.0], [0.0, 0.0, 10.0], [0.0, 0.0, 10.0000001]],
+            vertices: vec![
+                [0.0, 0.0, 0.0],
+                [10.0, 0.0, 0.0],
+                [0.0, 10.0, 0.0],
+                [0.0, 0.0, 10.0],
+                [0.0, 0.0, 10.0000001],
+            ],
             triangles: vec![[0, 2, 1], [0, 1, 3], [1, 2, 4], [2, 0, 4], [1, 4, 3], [0, 3, 4]],
         };
         let w = weld(&s, WELD_MM);

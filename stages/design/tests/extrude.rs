@@ -207,8 +207,10 @@ fn footprints_cut_across_a_bumpy_tin_follow_it_exactly() {
                     continue;
                 }
                 let z = cap_height(&s, x, y).expect("a cap triangle above every inside point");
+                // Vertices are snapped to single precision (what the files hold), and
+                // terrain vertices closer than 0.2 µm to another merge into it.
                 assert!(
-                    (z - tin.height(x, y)).abs() < 1e-9,
+                    (z - tin.height(x, y)).abs() < 1e-5,
                     "footprint {k} at ({x}, {y}): {z} vs {}",
                     tin.height(x, y)
                 );

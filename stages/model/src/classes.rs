@@ -56,7 +56,10 @@ pub struct FeatureClass {
     /// Widths in metres per value of the first tag key, e.g. `{"primary": 12}`.
     #[serde(default)]
     pub widths_m: std::collections::BTreeMap<String, f64>,
-    /// Minimum printed width of a path in model mm (paper section 6.1).
+    /// Minimum width of a path in model mm (paper section 6.1): the width of its
+    /// bed in the base. The printed piece is this less the fit offset, so the
+    /// default 1.2 mm prints 0.8 mm wide (two 0.4 mm lines, above the paper's
+    /// 0.5 mm) at the default 0.4 mm offset.
     #[serde(default = "d_min_width")]
     pub min_width_mm: f64,
     /// Smallest area in model mm² kept for this class; smaller ones are dropped and counted.
@@ -77,7 +80,7 @@ fn d_width() -> f64 {
     4.0
 }
 fn d_min_width() -> f64 {
-    0.5
+    1.2
 }
 fn d_min_area() -> f64 {
     0.25

@@ -1,0 +1,183 @@
+//! Every piece of the example regions, as written: closed and manifold (our
+//! checker, admesh, PrusaSlicer), no two pieces of a layer overlapping, every
+//! layer piece inside its bed with the fit offset as clearance, base pieces
+//! apart by the offset along their cuts, and the model as large as the region.
+
+mod common;
+
+use std::path::PathBuf;
+
+use common::{external_checks, root, shared_data};
+use geo::{Area, BooleanOps, BoundingRect};
+use geo_types::MultiPolygon;
+use landscaper::pipeline::Pipeline;
+use landscaper::BuildOptions;
+use landscaper_design::seggrid::{Seg, SegGrid};
+use landscaper_design::{Designed, DesignedPiece};
+use landscaper_model::Config;
+use landscaper_segment::SegmentOutput;
+
+/// 1 µm: the tolerance of every dimension.
+const UM: f64 = 1e-3;
+
+fn rings(mp: &MultiPolygon<f64>) -> impl Iterator<Item = &geo_types::LineString<f64>> {
+    mp.0.iter().flat_map(|p| std::iter::once(p.exterior()).chain(p.interiors()))
+}
+
+fn segs(mp: &MultiPolygon<f64>) -> Vec<Seg> {
+    rings(mp).flat_map(|r| r.lines().map(|l| [[l.start.x, l.start.y], [l.end.x, l.end.y]])).collect()
+}
+
+/// Segments of several footprints, and which footprint each is from.
+struct Owned {
+    grid: SegGrid,
+    owner: Vec<usize>,
+}
+
+impl Owned {
+    fn new(fps: &[&MultiPolygon<f64>]) -> Owned {
+        let (mut all, mut owner) = (Vec::new(), Vec::new());
+        for (i, f) in fps.iter().enumerate() {
+            let s = segs(f);
+            owner.extend(std::iter::repeat_n(i, s.len()));
+            all.extend(s);
+        }
+        Owned { grid: SegGrid::new(all), owner }
+    }
+
+    /// The distance from `p` to the nearest segment of another footprint than `me`, within `r`.
+    fn others(&self, p: [f64; 2], me: usize, r: f64, scratch: &mut Vec<u32>) -> f64 {
+        self.grid.query([[p[0] - r, p[1] - r], [p[0] + r, p[1] + r]], scratch);
+        scratch
+            .iter()
+            .filter(|&&i| self.owner[i as usize] != me)
+            .map(|&i| landscaper_design::seggrid::point_segment_distance(p, &self.grid.segs[i as usize]))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+fn check_region(config: &str) {
+    let cfg = Config::load(&root().join(config)).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let opts = BuildOptions {
+        out: Some(dir.path().join("out")),
+        cache_dir: Some(dir.path().join("cache")),
+        quiet: true,
+        ..Default::default()
+    };
+    let (report, out) = landscaper::build(&cfg, &opts).unwrap();
+    let off = cfg.fit_offset_mm;
+
+    // Every piece is written, and every file passes every checker.
+    let bad: Vec<_> = report.pieces.iter().filter(|p| p.problem.is_some() || p.file.is_none()).collect();
+    assert!(bad.is_empty(), "pieces not written: {bad:?}");
+    let files: Vec<PathBuf> = report.pieces.iter().map(|p| out.join(p.file.as_ref().unwrap())).collect();
+    let max = [cfg.printer.max_height_mm; 3];
+    let diag = 200f64.hypot(250.0);
+    for f in &files {
+        let (solid, _) = landscaper_design::stl::read_stl(&std::fs::read(f).unwrap()).unwrap();
+        landscaper_design::check(&solid)
+            .is_printable([diag, diag, max[2]])
+            .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+    }
+    external_checks(&files);
+
+    // The stage outputs behind the files (all cache hits now).
+    let store = landscaper::build::open_store(opts.cache_dir.as_deref()).unwrap();
+    let mut p = Pipeline::new(&cfg);
+    let run = p.dag.run(Some(&store), &[p.ingest, p.segment, p.design], true).unwrap();
+    let ing: &landscaper_ingest::Ingested = run.output(p.ingest).unwrap();
+    let seg: &SegmentOutput = run.output(p.segment).unwrap();
+    let d: &Designed = run.output(p.design).unwrap();
+    let region = &ing.terrain.region;
+
+    // The base pieces together are exactly as large as the region.
+    let rb = region.bounding_rect().unwrap();
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for piece in d.pieces.iter().filter(|p| p.layer == "base") {
+        for v in &piece.solid.vertices {
+            for k in 0..2 {
+                lo[k] = lo[k].min(v[k]);
+                hi[k] = hi[k].max(v[k]);
+            }
+        }
+    }
+    let size = ing.summary.model_size_mm;
+    for (k, (a, b)) in [(rb.min().x, rb.max().x), (rb.min().y, rb.max().y)].into_iter().enumerate() {
+        assert!(
+            (lo[k] - a).abs() < UM && (hi[k] - b).abs() < UM,
+            "axis {k}: pieces {}..{} vs region {a}..{b}",
+            lo[k],
+            hi[k]
+        );
+        assert!(
+            ((hi[k] - lo[k]) - size[k]).abs() < UM,
+            "axis {k}: {} vs the projected size {}",
+            hi[k] - lo[k],
+            size[k]
+        );
+    }
+
+    let mut scratch = Vec::new();
+    let mut measured = 0usize;
+    for (li, layer) in seg.layers.iter().enumerate() {
+        let pieces: Vec<&DesignedPiece> = d.pieces.iter().filter(|p| p.layer == layer.name).collect();
+        let fps: Vec<&MultiPolygon<f64>> = pieces.iter().map(|p| &p.footprint).collect();
+        let owned = Owned::new(&fps);
+        // No two pieces of a layer overlap.
+        for i in 0..fps.len() {
+            for j in i + 1..fps.len() {
+                let (a, b) = (fps[i].bounding_rect(), fps[j].bounding_rect());
+                let (Some(a), Some(b)) = (a, b) else { continue };
+                if a.max().x < b.min().x || b.max().x < a.min().x || a.max().y < b.min().y || b.max().y < a.min().y {
+                    continue;
+                }
+                let o = fps[i].intersection(fps[j]).unsigned_area();
+                assert!(o < 1e-6, "{} and {} overlap by {o} mm²", pieces[i].code, pieces[j].code);
+            }
+        }
+        let bed = SegGrid::new(if li == 0 { segs(&MultiPolygon(vec![region.clone()])) } else { segs(&layer.area) });
+        for (i, piece) in pieces.iter().enumerate() {
+            if li > 0 {
+                let outside = piece.footprint.difference(&layer.area).unsigned_area();
+                assert!(outside < 1e-6, "{} lies {outside} mm² outside its bed", piece.code);
+            }
+            let slack = UM + piece.pinch_shrink_mm;
+            for r in rings(&piece.footprint) {
+                for c in &r.0 {
+                    let q = [c.x, c.y];
+                    let wall = bed.distance_within(q, off + 1.0, &mut scratch).unwrap_or(f64::INFINITY);
+                    if li == 0 && wall < UM {
+                        continue; // on the region's outer boundary
+                    }
+                    let clearance = if li == 0 { f64::INFINITY } else { wall };
+                    let clearance = clearance.min(owned.others(q, i, off + 1.0, &mut scratch));
+                    assert!(clearance >= off - UM, "{} at {q:?}: clearance {clearance} < {off}", piece.code);
+                    assert!(
+                        clearance <= off + slack || clearance == f64::INFINITY,
+                        "{} at {q:?}: clearance {clearance} > {off}",
+                        piece.code
+                    );
+                    measured += 1;
+                }
+            }
+        }
+    }
+    assert!(measured > 1000, "{measured} footprint vertices measured");
+}
+
+#[test]
+fn andorra_pieces_print_and_fit() {
+    if shared_data("andorra/andorra.osm.pbf").is_none() {
+        return;
+    }
+    check_region("configs/andorra.json");
+}
+
+#[test]
+fn bayreuth_pieces_print_and_fit() {
+    if shared_data("bayreuth/north-bayreuth.osm.pbf").is_none() {
+        return;
+    }
+    check_region("configs/bayreuth.json");
+}
