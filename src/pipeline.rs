@@ -7,7 +7,7 @@
 //! | triangulate | `triangulation` (max error, max edge) | ingest |
 //! | mark | `priorities` (as class indices), `min_overlap_mm2` | ingest, triangulate |
 //! | segment | `printer.bed`, `printer.margin_mm`, `segmentation` | ingest, triangulate, mark |
-//! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent; printer height and bed | ingest, triangulate, segment |
+//! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent; printer height and bed; `labels` | ingest, triangulate, segment |
 //!
 //! `pack` joins this table when it lands; see ARCHITECTURE.md.
 
@@ -80,6 +80,13 @@ pub fn design_params(cfg: &Config) -> DesignParams {
         max_height_mm: cfg.printer.max_height_mm,
         bed,
         min_thickness_mm: cfg.printer.nozzle_mm,
+        labels: cfg.labels.engrave.then(|| landscaper_design::engrave::LabelParams {
+            depth_mm: cfg.labels.depth_mm,
+            stroke_mm: cfg.labels.stroke_mm,
+            min_height_mm: cfg.labels.min_height_mm,
+            max_height_mm: cfg.labels.max_height_mm,
+            margin_mm: cfg.labels.margin_mm,
+        }),
     }
 }
 

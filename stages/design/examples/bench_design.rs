@@ -61,6 +61,7 @@ fn main() {
         max_height_mm: 250.0,
         bed: [200.0, 250.0],
         min_thickness_mm: 0.5,
+        labels: Some(landscaper_design::engrave::LabelParams::default()),
     };
     let t1 = Instant::now();
     let d = design(&t, &tri, &seg, &p, &NoProgress).unwrap();

@@ -204,3 +204,88 @@ pub fn cut(rings: &[Ring], breaklines: &[Seg]) -> Cut {
     segs.dedup();
     Cut { rings: out, segments: segs }
 }
+
+/// Appends to `out` the pieces between consecutive `stops` (parameter, point)
+/// of one segment whose ends are the stops at 0 and 1; stops closer than
+/// [`EPS_MM`] to a kept one (the ends first) are dropped.
+fn chain(stops: &mut [(f64, [f64; 2])], out: &mut Vec<Seg>) {
+    stops.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let (first, last) = (stops[0].1, stops[stops.len() - 1].1);
+    let mut prev = first;
+    for &(_, x) in stops.iter() {
+        if dist2(prev, x) > EPS_MM * EPS_MM && dist2(last, x) > EPS_MM * EPS_MM {
+            out.push([prev, x]);
+            prev = x;
+        }
+    }
+    out.push([prev, last]);
+}
+
+/// `segs` (pieces that do not cross each other) and `extra` (segments that
+/// do not cross each other either, e.g. letter outlines), both split where a
+/// segment of one set crosses or touches a segment of the other, so that they
+/// can all be constraints of one triangulation. Crossing points are snapped
+/// to single precision ([`crate::footprint::snap`]).
+pub fn split_crossings(segs: Vec<Seg>, extra: &[Seg]) -> Vec<Seg> {
+    if extra.is_empty() || segs.is_empty() {
+        let mut out = segs;
+        out.extend_from_slice(extra);
+        return out;
+    }
+    let grid = SegGrid::new(segs);
+    let mut at_seg: Vec<Vec<(f64, [f64; 2])>> = vec![Vec::new(); grid.segs.len()];
+    let mut near = Vec::new();
+    let mut out = Vec::new();
+    for e in extra {
+        let (p, q) = (e[0], e[1]);
+        let len_e = dist2(p, q).sqrt();
+        if len_e <= EPS_MM {
+            continue;
+        }
+        let b = crate::seggrid::bbox(e);
+        grid.query([[b[0][0] - EPS_MM, b[0][1] - EPS_MM], [b[1][0] + EPS_MM, b[1][1] + EPS_MM]], &mut near);
+        let mut stops: Vec<(f64, [f64; 2])> = vec![(0.0, p), (1.0, q)];
+        for &si in &near {
+            let [a, c] = grid.segs[si as usize];
+            let len_s = dist2(a, c).sqrt();
+            let (da, dc) = (orient(p, q, a) / len_e, orient(p, q, c) / len_e);
+            let (dp, dq) = (orient(a, c, p) / len_s, orient(a, c, q) / len_s);
+            let along_e =
+                |x: [f64; 2]| ((x[0] - p[0]) * (q[0] - p[0]) + (x[1] - p[1]) * (q[1] - p[1])) / (len_e * len_e);
+            let along_s =
+                |x: [f64; 2]| ((x[0] - a[0]) * (c[0] - a[0]) + (x[1] - a[1]) * (c[1] - a[1])) / (len_s * len_s);
+            // An end of the segment on e: split e there.
+            for (x, dx) in [(a, da), (c, dc)] {
+                let t = along_e(x);
+                if dx.abs() <= EPS_MM && t * len_e > EPS_MM && (1.0 - t) * len_e > EPS_MM {
+                    stops.push((t, x));
+                }
+            }
+            // An end of e on the segment: split the segment there.
+            for (x, dx) in [(p, dp), (q, dq)] {
+                let u = along_s(x);
+                if dx.abs() <= EPS_MM && u * len_s > EPS_MM && (1.0 - u) * len_s > EPS_MM {
+                    at_seg[si as usize].push((u, x));
+                }
+            }
+            // A proper crossing.
+            let crosses = ((da > EPS_MM && dc < -EPS_MM) || (da < -EPS_MM && dc > EPS_MM))
+                && ((dp > EPS_MM && dq < -EPS_MM) || (dp < -EPS_MM && dq > EPS_MM));
+            if crosses {
+                let u = da / (da - dc);
+                let x = snap2([a[0] + u * (c[0] - a[0]), a[1] + u * (c[1] - a[1])]);
+                at_seg[si as usize].push((u, x));
+                stops.push((along_e(x), x));
+            }
+        }
+        chain(&mut stops, &mut out);
+    }
+    for (si, mut sp) in at_seg.into_iter().enumerate() {
+        let [a, c] = grid.segs[si];
+        sp.push((0.0, a));
+        sp.push((1.0, c));
+        chain(&mut sp, &mut out);
+    }
+    out.retain(|s| s[0] != s[1]);
+    out
+}

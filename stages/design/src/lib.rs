@@ -16,6 +16,8 @@
 
 pub mod check;
 pub mod cut;
+pub mod engrave;
+pub mod font;
 pub mod footprint;
 pub mod offset;
 mod pinch;

@@ -14,7 +14,7 @@
 
 use std::collections::HashMap;
 
-use geo_types::Polygon;
+use geo_types::{MultiPolygon, Polygon};
 use serde::{Deserialize, Serialize};
 
 use crate::planar::{triangulate, Planar};
@@ -97,6 +97,21 @@ pub fn extrude(
     bottom: &dyn Surface,
     opts: &ExtrudeOptions,
 ) -> Result<Solid, DesignError> {
+    extrude_with_pockets(footprint, top, bottom, opts, None).map(|(s, _)| s)
+}
+
+/// [`extrude`] with `pockets` (areas inside the footprint, depth in mm) cut
+/// up into the bottom: inside them the bottom is raised by the depth, with
+/// vertical walls around (an engraved code, [`crate::engrave`]). Also
+/// returns whether they were cut: not where the piece is thinner than the
+/// depth plus the minimum thickness.
+pub fn extrude_with_pockets(
+    footprint: &Polygon<f64>,
+    top: &dyn Surface,
+    bottom: &dyn Surface,
+    opts: &ExtrudeOptions,
+    pockets: Option<(&MultiPolygon<f64>, f64)>,
+) -> Result<(Solid, bool), DesignError> {
     let rings = crate::footprint::clean(footprint)?;
     let (lo, hi) = crate::footprint::bounds(rings[0].iter().map(|p| [p[0], p[1]]));
     let mut top_lines = Vec::new();
@@ -106,11 +121,20 @@ pub fn extrude(
     let bottom_linear = bottom_lines.is_empty();
     top_lines.extend(bottom_lines);
     let cut = crate::cut::cut(&rings, &top_lines);
-    let fine = compact(triangulate(&cut.rings, &cut.segments)?);
+    let outlines: Vec<Seg> = pockets.map(|(mp, _)| crate::engrave::outline_segments(mp)).unwrap_or_default();
+    let segments = crate::cut::split_crossings(cut.segments.clone(), &outlines);
+    let fine = compact(triangulate(&cut.rings, &segments)?);
     if fine.triangles.is_empty() {
         return Err(DesignError::Triangulation("the footprint triangulation is empty".into()));
     }
     let walls = boundary_edges(&fine.triangles);
+    if let Some((mp, depth)) = pockets {
+        if let Some(s) =
+            crate::engrave::pocketed(&fine, &walls, top, bottom, opts.min_thickness_mm.max(MIN_GAP_MM), mp, depth)?
+        {
+            return Ok((s, true));
+        }
+    }
     // The bottom: a coarse triangulation of the same boundary if it is linear.
     let coarse = if bottom_linear && !cut.segments.is_empty() { coarse_cap(&fine, &walls) } else { None };
     let (bottom_pts, bottom_tris, bottom_of): Cap = match coarse {
@@ -144,7 +168,7 @@ pub fn extrude(
         triangles.push([b, a, ba]);
         triangles.push([b, ba, bb]);
     }
-    Ok(Solid { vertices, triangles })
+    Ok((Solid { vertices, triangles }, false))
 }
 
 /// Drops the points no triangle uses (keeping the order of the rest).
@@ -175,20 +199,15 @@ pub fn boundary_edges(tris: &[[u32; 3]]) -> Vec<(u32, u32)> {
     edges.iter().copied().filter(|&(a, b)| edges.binary_search(&(b, a)).is_err()).collect()
 }
 
-/// A cap: its points, triangles, and each point's index among the fine points.
-pub(crate) type Cap = (Vec<[f64; 2]>, Vec<[u32; 3]>, Vec<u32>);
-
-/// A triangulation of only the boundary vertices of `fine`, if its boundary is
-/// exactly `walls` (it always should be): points, triangles, and for each of
-/// its points the index of the same point in `fine`.
-pub(crate) fn coarse_cap(fine: &Planar, walls: &[(u32, u32)]) -> Option<Cap> {
-    // Walk the boundary loops (each boundary vertex has one outgoing edge).
+/// The loops of boundary edges `walls` (each a list of vertices in edge
+/// order), if every boundary vertex has exactly one outgoing edge.
+pub(crate) fn boundary_loops(walls: &[(u32, u32)]) -> Option<Vec<Vec<u32>>> {
     let next: HashMap<u32, u32> = walls.iter().copied().collect();
     if next.len() != walls.len() {
         return None;
     }
     let mut seen: HashMap<u32, bool> = HashMap::new();
-    let mut loops: Vec<Vec<[f64; 2]>> = Vec::new();
+    let mut loops = Vec::new();
     for &(start, _) in walls {
         if seen.contains_key(&start) {
             continue;
@@ -197,7 +216,7 @@ pub(crate) fn coarse_cap(fine: &Planar, walls: &[(u32, u32)]) -> Option<Cap> {
         let mut v = start;
         loop {
             seen.insert(v, true);
-            ring.push(fine.points[v as usize]);
+            ring.push(v);
             v = *next.get(&v)?;
             if v == start {
                 break;
@@ -208,6 +227,18 @@ pub(crate) fn coarse_cap(fine: &Planar, walls: &[(u32, u32)]) -> Option<Cap> {
         }
         loops.push(ring);
     }
+    Some(loops)
+}
+
+/// A cap: its points, triangles, and each point's index among the fine points.
+pub(crate) type Cap = (Vec<[f64; 2]>, Vec<[u32; 3]>, Vec<u32>);
+
+/// A triangulation of only the boundary vertices of `fine`, if its boundary is
+/// exactly `walls` (it always should be): points, triangles, and for each of
+/// its points the index of the same point in `fine`.
+pub(crate) fn coarse_cap(fine: &Planar, walls: &[(u32, u32)]) -> Option<Cap> {
+    let loops: Vec<Vec<[f64; 2]>> =
+        boundary_loops(walls)?.iter().map(|l| l.iter().map(|&v| fine.points[v as usize]).collect()).collect();
     let coarse = compact(triangulate(&loops, &[]).ok()?);
     let index: HashMap<(u64, u64), u32> =
         fine.points.iter().enumerate().map(|(i, p)| ((p[0].to_bits(), p[1].to_bits()), i as u32)).collect();

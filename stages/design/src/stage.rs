@@ -11,14 +11,18 @@ use landscaper_triangulate::Triangulated;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::engrave::{place, Label, LabelParams};
 use crate::offset::{base_footprint, layer_footprint, shrink};
-use crate::solid::{extrude, ExtrudeOptions, Offset, Solid};
-use crate::stepped::{extrude_stepped, Bed};
+use crate::solid::{extrude_with_pockets, ExtrudeOptions, Offset, Solid};
+use crate::stepped::{extrude_stepped_labelled, Bed};
 use crate::tin::TinSurface;
 use crate::DesignError;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
+
+/// A print layer (mm), the unit of the engraving depth of thin pieces.
+const LAYER_MM: f64 = 0.2;
 
 /// How far a footprint island whose boundary touches itself is shrunk, in
 /// turn, so that the pinch opens (mm): each far below print resolution.
@@ -61,6 +65,8 @@ pub struct DesignParams {
     pub bed: [f64; 2],
     /// The thinnest a piece may be anywhere (mm).
     pub min_thickness_mm: f64,
+    /// How piece codes are engraved into the bottoms; `None`: not at all.
+    pub labels: Option<LabelParams>,
 }
 
 /// One printable piece.
@@ -86,6 +92,8 @@ pub struct DesignedPiece {
     /// was shrunk so that a point where its boundary touched itself opens
     /// (0 for almost every piece; at most 0.04 mm).
     pub pinch_shrink_mm: f64,
+    /// The height (mm) of the code's letters engraved into the bottom, if it is.
+    pub label_mm: Option<f64>,
 }
 
 /// A piece left out, and why.
@@ -118,6 +126,8 @@ pub struct DesignSummary {
     /// it found. Known cause: two beds of the same indent touching at a
     /// single vertex (the base then touches itself along a vertical edge).
     pub not_manifold: Vec<SkippedPiece>,
+    /// Pieces whose code is not engraved, and why.
+    pub not_engraved: Vec<SkippedPiece>,
 }
 
 /// The output of the design stage.
@@ -180,7 +190,8 @@ pub fn design(
     let pieces = &seg.segmented.pieces;
     progress.phase("design", pieces.len() as u64);
     let opts = ExtrudeOptions { min_thickness_mm: p.min_thickness_mm };
-    type Built = (Option<(DesignedPiece, Option<String>)>, usize);
+    // (the piece and its mesh problem, slivers dropped, why its code is not engraved)
+    type Built = (Option<(DesignedPiece, Option<String>)>, usize, Option<String>);
     let built: Vec<Result<Built, DesignError>> = pieces
         .par_iter()
         .map(|piece| {
@@ -191,21 +202,57 @@ pub fn design(
                 layer_footprint(&piece.area, &shrunk[piece.layer], p.fit_offset_mm)
             };
             let mut solid = Solid { vertices: Vec::new(), triangles: Vec::new() };
-            let one = |poly: &Polygon<f64>| {
+            // The code goes into the bottom of the largest island.
+            let largest = footprint
+                .0
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.unsigned_area().total_cmp(&b.1.unsigned_area()))
+                .map(|(i, _)| i);
+            let label: Result<Option<Label>, String> = match (&p.labels, largest) {
+                (None, _) | (_, None) => Ok(None),
+                (Some(lp), Some(i)) => place(&piece.code, &footprint.0[i], lp).map(Some),
+            };
+            // Layer pieces are thin: leave the minimum thickness and a layer more above the code.
+            let depth = p.labels.as_ref().map_or(0.0, |l| {
                 if piece.layer == 0 {
-                    extrude_stepped(poly, &tin, &beds, p.min_thickness_mm)
+                    l.depth_mm
+                } else {
+                    l.depth_mm.min(style.thickness_mm - p.min_thickness_mm - LAYER_MM)
+                }
+            });
+            let label = if depth < LAYER_MM / 2.0 && label.as_ref().is_ok_and(|l| l.is_some()) {
+                Err(format!("the piece is too thin ({} mm) for an engraving", style.thickness_mm))
+            } else {
+                label
+            };
+            let letters = label.as_ref().ok().and_then(|l| l.as_ref()).map(|l| (&l.letters, depth));
+            let cut_label = std::cell::Cell::new(false);
+            let one = |poly: &Polygon<f64>, with_label: bool| {
+                if piece.layer == 0 {
+                    let want = if with_label { letters } else { None };
+                    let (s, cut) = extrude_stepped_labelled(poly, &tin, &beds, p.min_thickness_mm, want)?;
+                    if cut {
+                        cut_label.set(true);
+                    }
+                    Ok(s)
                 } else {
                     let top = Offset(&tin, style.thickness_mm - style.indent_mm);
                     let bottom = Offset(&tin, -style.indent_mm);
-                    extrude(poly, &top, &bottom, &opts)
+                    let want = if with_label { letters } else { None };
+                    let (s, cut) = extrude_with_pockets(poly, &top, &bottom, &opts, want)?;
+                    if cut {
+                        cut_label.set(true);
+                    }
+                    Ok(s)
                 }
             };
             let mut islands_skipped = Vec::new();
             // What is actually extruded, and the most any island was shrunk.
             let mut extruded: Vec<Polygon<f64>> = Vec::with_capacity(footprint.0.len());
             let mut shrunk_mm = 0.0f64;
-            for poly in &footprint.0 {
-                match one(poly) {
+            for (k, poly) in footprint.0.iter().enumerate() {
+                match one(poly, Some(k) == largest) {
                     Ok(s) => {
                         append(&mut solid, s);
                         extruded.push(poly.clone());
@@ -217,7 +264,7 @@ pub fn design(
                         for d in PINCH_SHRINK_MM {
                             let mut still = Vec::new();
                             for part in shrink(&MultiPolygon(left), d).0 {
-                                match one(&part) {
+                                match one(&part, false) {
                                     Ok(s) => {
                                         append(&mut solid, s);
                                         extruded.push(part);
@@ -247,7 +294,7 @@ pub fn design(
                 *v = v.map(|c| c as f32 as f64);
             }
             if solid.triangles.is_empty() {
-                return Ok((None, slivers));
+                return Ok((None, slivers, None));
             }
             let r = crate::check::check(&solid);
             let closed = r.boundary_edges + r.non_manifold_edges + r.inconsistent_edges + r.degenerate_triangles == 0;
@@ -262,6 +309,14 @@ pub fn design(
                 problem = Some(problem.map_or(note.clone(), |p| format!("{p}; {note}")));
             }
             let size_mm = [0, 1, 2].map(|k| r.bbox[1][k] - r.bbox[0][k]);
+            let label_note = match &label {
+                Err(why) => Some(why.clone()),
+                Ok(Some(_)) if !cut_label.get() => Some(format!(
+                    "the piece is thinner than the {depth} mm engraving plus the minimum thickness where the \
+                     code would go"
+                )),
+                Ok(_) => None,
+            };
             Ok((
                 Some((
                     DesignedPiece {
@@ -274,10 +329,17 @@ pub fn design(
                         volume_mm3: r.volume_mm3,
                         footprint: MultiPolygon(extruded),
                         pinch_shrink_mm: shrunk_mm,
+                        label_mm: label
+                            .as_ref()
+                            .ok()
+                            .and_then(|l| l.as_ref())
+                            .filter(|_| cut_label.get())
+                            .map(|l| l.height_mm),
                     },
                     problem,
                 )),
                 slivers,
+                label_note,
             ))
         })
         .collect();
@@ -285,8 +347,11 @@ pub fn design(
     let mut out = Vec::with_capacity(pieces.len());
     let diag = (p.bed[0] * p.bed[0] + p.bed[1] * p.bed[1]).sqrt();
     for (piece, b) in pieces.iter().zip(built) {
-        let (d, slivers) = b?;
+        let (d, slivers, label_note) = b?;
         summary.slivers_dropped += slivers;
+        if let (Some(reason), Some(_)) = (label_note, &d) {
+            summary.not_engraved.push(SkippedPiece { code: piece.code.clone(), reason });
+        }
         let Some((d, problem)) = d else {
             let reason = format!(
                 "nothing is left of its {:.3} mm² after the {} mm fit offset: it is nowhere wider than the \

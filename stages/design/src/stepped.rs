@@ -103,6 +103,20 @@ pub fn extrude_stepped(
     beds: &[Bed],
     min_thickness_mm: f64,
 ) -> Result<Solid, DesignError> {
+    extrude_stepped_labelled(footprint, tin, beds, min_thickness_mm, None).map(|(s, _)| s)
+}
+
+/// [`extrude_stepped`] with `label` (letters, depth in mm) cut into the flat
+/// bottom ([`crate::engrave`]). Also returns whether the label was cut: it is
+/// not where the piece above it is thinner than the depth plus the minimum
+/// thickness, or its triangulation fails.
+pub fn extrude_stepped_labelled(
+    footprint: &Polygon<f64>,
+    tin: &TinSurface,
+    beds: &[Bed],
+    min_thickness_mm: f64,
+    label: Option<(&MultiPolygon<f64>, f64)>,
+) -> Result<(Solid, bool), DesignError> {
     let rings = crate::footprint::clean(footprint)?;
     let (lo, hi) = crate::footprint::bounds(rings[0].iter().map(|p| [p[0], p[1]]));
     let mut lines = Vec::new();
@@ -200,19 +214,42 @@ pub fn extrude_stepped(
     }
     // The bottom: flat at z = 0, coarse if possible.
     let walls = boundary_edges(&fine.triangles);
-    let (bottom_pts, bottom_tris, bottom_of) = coarse_cap(&fine, &walls)
-        .unwrap_or_else(|| (fine.points.clone(), fine.triangles.clone(), (0..fine.points.len() as u32).collect()));
-    let off = vertices.len() as u32;
+    let label = label.filter(|(letters, depth)| {
+        // Thick enough above the pocket: the lowest top vertex near the letters.
+        let Some(b) = geo::BoundingRect::bounding_rect(*letters) else { return false };
+        let near = |v: &[f64; 3]| {
+            v[0] > b.min().x - 5.0 && v[0] < b.max().x + 5.0 && v[1] > b.min().y - 5.0 && v[1] < b.max().y + 5.0
+        };
+        let low = vertices.iter().filter(|v| near(v)).map(|v| v[2]).fold(f64::INFINITY, f64::min);
+        low >= depth + min
+    });
+    let engraved = label.and_then(|(letters, depth)| {
+        crate::engrave::engraved_bottom(&fine, &crate::solid::boundary_loops(&walls)?, letters, depth)
+    });
+    let cut_label = engraved.is_some();
     let mut below: HashMap<u32, u32> = HashMap::new();
-    for (bi, p) in bottom_pts.iter().enumerate() {
-        vertices.push([p[0], p[1], 0.0]);
-        let v = bottom_of[bi];
-        below.insert(v, bi as u32 + off);
-        if walls.binary_search_by(|e| e.0.cmp(&v)).is_ok() {
-            stacks[v as usize].push((0.0, bi as u32 + off));
+    if let Some(b) = engraved {
+        let off = vertices.len() as u32;
+        vertices.extend(b.vertices);
+        triangles.extend(b.triangles.iter().map(|t| t.map(|v| v + off)));
+        for (v, local) in b.rim {
+            below.insert(v, local + off);
+            stacks[v as usize].push((0.0, local + off));
         }
+    } else {
+        let (bottom_pts, bottom_tris, bottom_of) = coarse_cap(&fine, &walls)
+            .unwrap_or_else(|| (fine.points.clone(), fine.triangles.clone(), (0..fine.points.len() as u32).collect()));
+        let off = vertices.len() as u32;
+        for (bi, p) in bottom_pts.iter().enumerate() {
+            vertices.push([p[0], p[1], 0.0]);
+            let v = bottom_of[bi];
+            below.insert(v, bi as u32 + off);
+            if walls.binary_search_by(|e| e.0.cmp(&v)).is_ok() {
+                stacks[v as usize].push((0.0, bi as u32 + off));
+            }
+        }
+        triangles.extend(bottom_tris.iter().map(|t| [t[0] + off, t[2] + off, t[1] + off]));
     }
-    triangles.extend(bottom_tris.iter().map(|t| [t[0] + off, t[2] + off, t[1] + off]));
     for s in &mut stacks {
         s.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
@@ -237,7 +274,7 @@ pub fn extrude_stepped(
             }
         }
     }
-    Ok(Solid { vertices, triangles })
+    Ok((Solid { vertices, triangles }, cut_label))
 }
 
 /// The side of a wall at planar vertex `v`: `from`, the copies on the

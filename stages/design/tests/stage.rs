@@ -8,7 +8,7 @@ use common::world::{params, world};
 use geo::{Area, BooleanOps, BoundingRect};
 use geo_types::MultiPolygon;
 use landscaper_design::seggrid::{Seg, SegGrid};
-use landscaper_design::{check, design, DesignError, Designed};
+use landscaper_design::{check, design, DesignError, DesignParams, Designed};
 use landscaper_model::NoProgress;
 
 fn segs(m: &MultiPolygon<f64>) -> Vec<Seg> {
@@ -225,7 +225,8 @@ fn offset_change_moves_layer_footprints_by_the_expected_area() {
 #[test]
 fn volumes_add_up_without_offset() {
     let (t, tri, seg) = world();
-    let p = params(0.0);
+    // Without engraved codes (the next test measures those).
+    let p = DesignParams { labels: None, ..params(0.0) };
     let d = design(&t, &tri, &seg, &p, &NoProgress).unwrap();
     // Volume under the TIN over the region: exact per triangle.
     let under: f64 = tri
@@ -358,4 +359,40 @@ fn beds_touching_at_a_corner_are_still_manifold() {
         .filter(|v| (v[0] - 60.0).hypot(v[1] - 40.0) < 1e-3 && v[2] > 0.0)
         .collect();
     assert_eq!(near.len(), 3, "terrain, shifted terrain copy, bed floor: {near:?}");
+}
+
+#[test]
+fn codes_are_engraved_into_the_bottoms_and_take_their_volume() {
+    let (t, tri, seg) = world();
+    let plain = design(&t, &tri, &seg, &DesignParams { labels: None, ..params(0.4) }, &NoProgress).unwrap();
+    let p = params(0.4);
+    let depth = p.labels.as_ref().unwrap().depth_mm;
+    let d = design(&t, &tri, &seg, &p, &NoProgress).unwrap();
+    assert_eq!(d.pieces.len(), plain.pieces.len());
+    let mut engraved = 0;
+    for (a, b) in d.pieces.iter().zip(&plain.pieces) {
+        assert_eq!(a.code, b.code);
+        landscaper_design::check(&a.solid).is_printable([1000.0; 3]).unwrap_or_else(|e| panic!("{}: {e}", a.code));
+        let Some(h) = a.label_mm else {
+            assert_eq!(a.volume_mm3, b.volume_mm3, "{}: no code, same solid", a.code);
+            assert!(d.summary.not_engraved.iter().any(|n| n.code == a.code), "{}: says why", a.code);
+            continue;
+        };
+        engraved += 1;
+        // The pocket: its letters' area times the depth (at most 0.6 mm for the base, less for thin layers).
+        let taken = b.volume_mm3 - a.volume_mm3;
+        assert!(
+            taken > 0.0 && taken <= depth * h * landscaper_design::font::text_width(&a.code, h),
+            "{}: {taken}",
+            a.code
+        );
+        // The lowest points are still the bottom (z = 0 for the base): the code is cut in, not added.
+        assert_eq!(a.size_mm[2], b.size_mm[2], "{}", a.code);
+    }
+    let bases = d.pieces.iter().filter(|p| p.layer == "base").count();
+    assert!(
+        d.pieces.iter().filter(|p| p.layer == "base").all(|p| p.label_mm.is_some()),
+        "every base piece has its code"
+    );
+    assert!(engraved > bases, "{engraved} pieces engraved, {bases} of them base pieces");
 }

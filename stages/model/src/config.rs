@@ -71,6 +71,12 @@ pub struct Config {
     /// Segmentation search parameters (paper section 5).
     #[serde(default)]
     pub segmentation: Segmentation,
+    /// Piece codes engraved into the pieces' bottoms.
+    #[serde(default)]
+    pub labels: Labels,
+    /// Packing pieces into print sessions, and the print estimates.
+    #[serde(default)]
+    pub pack: Pack,
     /// Where and what to write.
     #[serde(default)]
     pub output: Output,
@@ -209,6 +215,104 @@ impl Default for Segmentation {
             translations: 10,
             min_piece_area_mm2: d_min_piece(),
             min_printable_area_mm2: d_min_printable(),
+        }
+    }
+}
+
+/// Piece codes engraved (mirrored) into the flat bottom of each piece.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Labels {
+    /// Engrave codes at all.
+    #[serde(default = "d_true")]
+    pub engrave: bool,
+    /// Depth of the engraving in mm.
+    #[serde(default = "d_label_depth")]
+    pub depth_mm: f64,
+    /// Stroke width of the letters in mm.
+    #[serde(default = "d_label_stroke")]
+    pub stroke_mm: f64,
+    /// Smallest letter height in mm; pieces without room for it get no code.
+    #[serde(default = "d_label_min")]
+    pub min_height_mm: f64,
+    /// Largest letter height in mm.
+    #[serde(default = "d_label_max")]
+    pub max_height_mm: f64,
+    /// Clearance between the letters and the piece's edge in mm.
+    #[serde(default = "d_label_margin")]
+    pub margin_mm: f64,
+}
+
+fn d_true() -> bool {
+    true
+}
+fn d_label_depth() -> f64 {
+    0.6
+}
+fn d_label_stroke() -> f64 {
+    0.8
+}
+fn d_label_min() -> f64 {
+    3.0
+}
+fn d_label_max() -> f64 {
+    8.0
+}
+fn d_label_margin() -> f64 {
+    1.5
+}
+
+impl Default for Labels {
+    fn default() -> Self {
+        Labels {
+            engrave: true,
+            depth_mm: d_label_depth(),
+            stroke_mm: d_label_stroke(),
+            min_height_mm: d_label_min(),
+            max_height_mm: d_label_max(),
+            margin_mm: d_label_margin(),
+        }
+    }
+}
+
+/// Packing pieces onto the bed, one material per print session.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Pack {
+    /// Least distance between two pieces on the bed in mm.
+    #[serde(default = "d_spacing")]
+    pub spacing_mm: f64,
+    /// Pieces are tried turned about z in steps of this many degrees.
+    #[serde(default = "d_rotation_step")]
+    pub rotation_step_deg: f64,
+    /// Layer height of the print estimate in mm.
+    #[serde(default = "d_layer_height")]
+    pub layer_height_mm: f64,
+    /// Infill fraction (0..1) of the print estimate.
+    #[serde(default = "d_infill")]
+    pub infill: f64,
+}
+
+fn d_spacing() -> f64 {
+    3.0
+}
+fn d_rotation_step() -> f64 {
+    15.0
+}
+fn d_layer_height() -> f64 {
+    0.2
+}
+fn d_infill() -> f64 {
+    0.15
+}
+
+impl Default for Pack {
+    fn default() -> Self {
+        Pack {
+            spacing_mm: d_spacing(),
+            rotation_step_deg: d_rotation_step(),
+            layer_height_mm: d_layer_height(),
+            infill: d_infill(),
         }
     }
 }
@@ -399,6 +503,12 @@ impl Config {
             ("printer.max_height_mm", self.printer.max_height_mm),
             ("printer.nozzle_mm", self.printer.nozzle_mm),
             ("triangulation.max_error_mm", self.triangulation.max_error_mm),
+            ("labels.depth_mm", self.labels.depth_mm),
+            ("labels.stroke_mm", self.labels.stroke_mm),
+            ("labels.min_height_mm", self.labels.min_height_mm),
+            ("labels.max_height_mm", self.labels.max_height_mm),
+            ("pack.rotation_step_deg", self.pack.rotation_step_deg),
+            ("pack.layer_height_mm", self.pack.layer_height_mm),
         ];
         for (field, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -412,6 +522,8 @@ impl Config {
             ("printer.margin_mm", self.printer.margin_mm),
             ("segmentation.min_piece_area_mm2", self.segmentation.min_piece_area_mm2),
             ("segmentation.min_printable_area_mm2", self.segmentation.min_printable_area_mm2),
+            ("labels.margin_mm", self.labels.margin_mm),
+            ("pack.spacing_mm", self.pack.spacing_mm),
         ];
         for (field, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
@@ -432,6 +544,12 @@ impl Config {
                 ));
             }
             _ => {}
+        }
+        if !(0.0..=1.0).contains(&self.pack.infill) {
+            return Err(bad("pack.infill", format!("must be between 0 and 1, got {}", self.pack.infill)));
+        }
+        if self.labels.min_height_mm > self.labels.max_height_mm {
+            return Err(bad("labels.min_height_mm", "must not exceed labels.max_height_mm".into()));
         }
         if self.segmentation.rotations == 0 || self.segmentation.translations == 0 {
             return Err(bad("segmentation", "rotations and translations must be at least 1".into()));

@@ -47,6 +47,7 @@ pub fn params(offset: f64) -> DesignParams {
         max_height_mm: 250.0,
         bed: [60.0, 60.0],
         min_thickness_mm: 0.5,
+        labels: Some(landscaper_design::engrave::LabelParams::default()),
     }
 }
 
