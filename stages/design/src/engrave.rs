@@ -54,9 +54,34 @@ pub struct Label {
     pub height_mm: f64,
 }
 
-/// Places `code` inside `island` (model mm): the centre is the sampled point
-/// farthest from the island's boundary, and the letters as large as fit a
-/// circle of that radius less the margin. `Err` says why it does not fit.
+/// Directions (degrees) a code may run in.
+const ANGLES: [f64; 12] = [0.0, 15.0, 30.0, 45.0, 60.0, 75.0, 90.0, 105.0, 120.0, 135.0, 150.0, 165.0];
+
+/// How many of the points farthest from the boundary are tried as centres.
+const CENTRES: usize = 16;
+
+/// Whether the rectangle `corners` (in order) lies inside `island`: its
+/// centre is inside, and no boundary segment crosses or lies in it.
+fn rect_inside(corners: &[[f64; 2]; 4], grid: &SegGrid, scratch: &mut Vec<u32>) -> bool {
+    let (lo, hi) = crate::footprint::bounds(corners.iter().copied());
+    grid.query([lo, hi], scratch);
+    let orient = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    let inside = |q: [f64; 2]| (0..4).all(|k| orient(corners[k], corners[(k + 1) % 4], q) > 0.0);
+    let crosses = |s: &Seg, e: [[f64; 2]; 2]| {
+        let (d1, d2) = (orient(e[0], e[1], s[0]), orient(e[0], e[1], s[1]));
+        let (d3, d4) = (orient(s[0], s[1], e[0]), orient(s[0], s[1], e[1]));
+        (d1 > 0.0) != (d2 > 0.0) && (d3 > 0.0) != (d4 > 0.0)
+    };
+    scratch.iter().all(|&i| {
+        let s = &grid.segs[i as usize];
+        !inside(s[0]) && !inside(s[1]) && (0..4).all(|k| !crosses(s, [corners[k], corners[(k + 1) % 4]]))
+    })
+}
+
+/// Places `code` inside `island` (model mm): at the largest letter height
+/// between the minimum and the maximum for which the code's box plus the
+/// margin fits inside, trying the sampled points farthest from the boundary
+/// as centres and every 15° as direction. `Err` says why it does not fit.
 pub fn place(code: &str, island: &Polygon<f64>, p: &LabelParams) -> Result<Label, String> {
     let Some(b) = island.bounding_rect() else { return Err("the piece has no area".into()) };
     let segs: Vec<Seg> = std::iter::once(island.exterior())
@@ -67,7 +92,7 @@ pub fn place(code: &str, island: &Polygon<f64>, p: &LabelParams) -> Result<Label
     let mut scratch = Vec::new();
     let n = 48;
     let (w, h) = (b.width(), b.height());
-    let mut best: Option<([f64; 2], f64)> = None;
+    let mut centres: Vec<([f64; 2], f64)> = Vec::new();
     for i in 0..=n {
         for j in 0..=n {
             let c = [
@@ -78,45 +103,63 @@ pub fn place(code: &str, island: &Polygon<f64>, p: &LabelParams) -> Result<Label
                 continue;
             }
             let r = w.max(h);
-            let d = grid.distance_within(c, r, &mut scratch).unwrap_or(r);
-            if best.is_none_or(|(_, bd)| d > bd + 1e-9) {
-                best = Some((c, d));
-            }
+            centres.push((c, grid.distance_within(c, r, &mut scratch).unwrap_or(r)));
         }
     }
-    let Some((centre, room)) = best else { return Err("no point inside the piece".into()) };
-    // The label's box (letters plus half a stroke, plus the margin) must fit the circle.
-    let fits = |height: f64| {
-        let tw = crate::font::text_width(code, height) + p.stroke_mm + 2.0 * p.margin_mm;
-        let th = height + p.stroke_mm + 2.0 * p.margin_mm;
-        tw.hypot(th) / 2.0 <= room
-    };
-    if !fits(p.min_height_mm) {
-        return Err(format!(
-            "no room for {:.1} mm letters: the piece is at most {:.1} mm wide at its widest point",
-            p.min_height_mm,
-            2.0 * room
-        ));
+    if centres.is_empty() {
+        return Err("no point inside the piece".into());
     }
+    centres.sort_by(|x, y| y.1.total_cmp(&x.1).then(x.0[0].total_cmp(&y.0[0])).then(x.0[1].total_cmp(&y.0[1])));
+    centres.truncate(CENTRES);
+    // The box of the letters (plus half a stroke) and the margin, centred on c, turned by a.
+    let corners = |c: [f64; 2], a: f64, height: f64| {
+        let hw = (crate::font::text_width(code, height) + p.stroke_mm) / 2.0 + p.margin_mm;
+        let hh = (height + p.stroke_mm) / 2.0 + p.margin_mm;
+        let (sn, cs) = a.to_radians().sin_cos();
+        [[-hw, -hh], [hw, -hh], [hw, hh], [-hw, hh]].map(|[x, y]| [c[0] + x * cs - y * sn, c[1] + x * sn + y * cs])
+    };
+    let mut fit = |height: f64| -> Option<([f64; 2], f64)> {
+        for &(c, room) in &centres {
+            // Too far from the boundary for even the box's half height: no direction fits.
+            if room < (height + p.stroke_mm) / 2.0 + p.margin_mm {
+                continue;
+            }
+            for a in ANGLES {
+                if rect_inside(&corners(c, a, height), &grid, &mut scratch) {
+                    return Some((c, a));
+                }
+            }
+        }
+        None
+    };
+    let Some(mut at) = fit(p.min_height_mm) else {
+        return Err(format!(
+            "no room for {:.1} mm letters: the piece is at most {:.1} mm wide",
+            p.min_height_mm,
+            2.0 * centres[0].1
+        ));
+    };
     // The largest height that fits, to 0.1 mm.
     let (mut lo, mut hi) = (p.min_height_mm, p.max_height_mm);
-    if fits(hi) {
-        lo = hi;
+    if let Some(x) = fit(hi) {
+        (lo, at) = (hi, x);
     }
     while hi - lo > 0.1 {
         let m = (lo + hi) / 2.0;
-        if fits(m) {
-            lo = m;
-        } else {
-            hi = m;
+        match fit(m) {
+            Some(x) => (lo, at) = (m, x),
+            None => hi = m,
         }
     }
-    let height = (lo * 10.0).floor() / 10.0;
+    let height = lo;
+    let (centre, angle) = at;
     let text = crate::font::text_outline(code, height, p.stroke_mm);
     let tw = crate::font::text_width(code, height);
-    // Mirrored in x about the centre: it reads right when the piece is turned over.
+    let (sn, cs) = angle.to_radians().sin_cos();
+    // Mirrored in x, then turned: it reads right when the piece is turned over.
     let map = |c: &Coord<f64>| {
-        let q = snap2([centre[0] - (c.x - tw / 2.0), centre[1] + (c.y - height / 2.0)]);
+        let (x, y) = (-(c.x - tw / 2.0), c.y - height / 2.0);
+        let q = snap2([centre[0] + x * cs - y * sn, centre[1] + x * sn + y * cs]);
         Coord { x: q[0], y: q[1] }
     };
     let ring = |ls: &LineString<f64>| LineString(ls.0.iter().map(map).collect());

@@ -19,7 +19,7 @@ use crate::tin::TinSurface;
 use crate::DesignError;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 /// A print layer (mm), the unit of the engraving depth of thin pieces.
 const LAYER_MM: f64 = 0.2;
