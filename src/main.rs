@@ -40,6 +40,19 @@ enum Cmd {
         #[arg(long)]
         debug_geojson: bool,
     },
+    /// Build a complete model of an embedded synthetic valley (no files
+    /// needed): its inputs go to OUT/input/, the model to OUT.
+    Demo {
+        /// Output directory (default out/demo).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Cache directory (default $LANDSCAPER_CACHE_DIR or ~/.cache/landscaper).
+        #[arg(long)]
+        cache_dir: Option<PathBuf>,
+        /// Recompute every stage; read and write no cache.
+        #[arg(long)]
+        no_cache: bool,
+    },
     /// Validate a config and check that every input file is readable, without building.
     Check {
         /// The model config (JSON).
@@ -111,6 +124,20 @@ fn run(cli: Cli) -> Result<(), Error> {
             if !cli.quiet {
                 print!("{}", report.table());
                 println!("wrote {}", out.join("report.json").display());
+            }
+            Ok(())
+        }
+        Cmd::Demo { out, cache_dir, no_cache } => {
+            let out = out.unwrap_or_else(|| PathBuf::from("out").join("demo"));
+            let input = out.join("input");
+            let config = landscaper::demo::write_inputs(&input)
+                .map_err(|e| Error::Internal(format!("{}: cannot write the demo inputs: {e}", input.display())))?;
+            let cfg = Config::load(&config)?;
+            let opts = BuildOptions { out: Some(out), cache_dir, no_cache, debug_geojson: false, quiet: cli.quiet };
+            let (report, out) = landscaper::build(&cfg, &opts)?;
+            if !cli.quiet {
+                print!("{}", report.table());
+                println!("wrote {} (inputs: {})", out.join("report.json").display(), config.display());
             }
             Ok(())
         }

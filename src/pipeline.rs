@@ -80,7 +80,7 @@ pub fn design_params(cfg: &Config) -> DesignParams {
         max_height_mm: cfg.printer.max_height_mm,
         bed,
         min_thickness_mm: cfg.printer.nozzle_mm,
-        labels: cfg.labels.engrave.then(|| landscaper_design::engrave::LabelParams {
+        labels: cfg.labels.engrave.then_some(landscaper_design::engrave::LabelParams {
             depth_mm: cfg.labels.depth_mm,
             stroke_mm: cfg.labels.stroke_mm,
             min_height_mm: cfg.labels.min_height_mm,

@@ -7,7 +7,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{external_checks, root, shared_data};
+use common::{external_checks, landscaper as run_cli, root, shared_data, stderr};
 use geo::{Area, BooleanOps, BoundingRect};
 use geo_types::MultiPolygon;
 use landscaper::pipeline::Pipeline;
@@ -56,8 +56,8 @@ impl Owned {
     }
 }
 
-fn check_region(config: &str) {
-    let cfg = Config::load(&root().join(config)).unwrap();
+fn check_region(config: &std::path::Path) {
+    let cfg = Config::load(config).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let opts = BuildOptions {
         out: Some(dir.path().join("out")),
@@ -171,7 +171,7 @@ fn andorra_pieces_print_and_fit() {
     if shared_data("andorra/andorra.osm.pbf").is_none() {
         return;
     }
-    check_region("configs/andorra.json");
+    check_region(&root().join("configs/andorra.json"));
 }
 
 #[test]
@@ -179,5 +179,37 @@ fn bayreuth_pieces_print_and_fit() {
     if shared_data("bayreuth/north-bayreuth.osm.pbf").is_none() {
         return;
     }
-    check_region("configs/bayreuth.json");
+    check_region(&root().join("configs/bayreuth.json"));
+}
+
+#[test]
+fn demo_pieces_print_and_fit() {
+    let dir = tempfile::tempdir().unwrap();
+    check_region(&landscaper::demo::write_inputs(dir.path()).unwrap());
+}
+
+#[test]
+fn landscaper_demo_builds_a_whole_model_with_no_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("demo");
+    let cache = dir.path().join("cache");
+    let o = run_cli(&["demo", "--out", out.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("design") && text.contains("wrote"), "{text}");
+    let r: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    let pieces = r["pieces"].as_array().unwrap();
+    let layers: std::collections::BTreeSet<&str> = pieces.iter().map(|p| p["layer"].as_str().unwrap()).collect();
+    for want in
+        ["base", "water", "forest", "grass", "residential", "buildings", "roads", "paths", "waterways", "railways"]
+    {
+        assert!(layers.contains(want), "no {want} piece in {layers:?}");
+    }
+    assert!(pieces.iter().all(|p| p["file"].is_string()), "every piece is written");
+    assert!(out.join("input/demo.json").exists() && out.join("model.3mf").exists());
+    // Rebuilding the demo is all cache hits.
+    let o = run_cli(&["demo", "--out", out.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap(), "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    assert!(r["stages"].as_array().unwrap().iter().all(|s| s["cache"] == "hit"), "{}", r["stages"]);
 }
