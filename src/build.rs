@@ -116,7 +116,7 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
     check_inputs(cfg)?;
     let store = if opts.no_cache { None } else { Some(open_store(opts.cache_dir.as_deref())?) };
     let mut p = Pipeline::new(cfg);
-    let mut want = vec![p.segment, p.design];
+    let mut want = vec![p.segment, p.design, p.pack];
     if opts.debug_geojson {
         want.extend([p.ingest, p.triangulate, p.mark]);
     }
@@ -141,16 +141,94 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
     let seg: &landscaper_segment::SegmentOutput = run.output(p.segment).expect("asked for");
     write("segments.svg", landscaper_segment::svg(&seg.layers, &seg.segmented).as_bytes())?;
     let designed: &landscaper_design::Designed = run.output(p.design).expect("asked for");
-    let pieces = write_pieces(cfg, &out, designed)?;
+    let packed: &landscaper_pack::Packed = run.output(p.pack).expect("asked for");
+    let mut pieces = write_pieces(cfg, &out, designed)?;
+    let sessions = write_sessions(cfg, &out, designed, packed)?;
+    for piece in &mut pieces {
+        piece.session =
+            packed.sessions.iter().find(|s| s.placements.iter().any(|pl| pl.code == piece.code)).map(|s| s.index);
+    }
+    let sm = &packed.summary;
     let report = Report {
         model: cfg.name().to_string(),
         landscaper_version: env!("CARGO_PKG_VERSION"),
         stages: records,
         pieces,
+        sessions,
+        unplaced: packed.unplaced.clone(),
+        totals: crate::report::Totals {
+            pieces: sm.pieces,
+            sessions: sm.sessions,
+            session_reduction: sm.session_reduction,
+            filament_g: sm.filament_g,
+            filament_m: sm.filament_m,
+            print_minutes: sm.print_minutes,
+        },
     };
     let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Internal(e.to_string()))?;
     write("report.json", json.as_bytes())?;
     Ok((report, out))
+}
+
+/// Removes the files in `dir` ending in one of `exts` that are not in `keep`
+/// (outputs of an earlier build that no longer exist would mislead).
+fn remove_stale(dir: &Path, exts: &[&str], keep: &std::collections::BTreeSet<String>) {
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if exts.iter().any(|x| name.ends_with(x)) && !keep.contains(&name) {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+}
+
+/// Writes the print sessions (`OUT/sessions/<nn>-<material>.3mf` and `.stl`),
+/// `OUT/sessions.svg`, `OUT/assembly.svg` and `OUT/assembly.png`, and returns
+/// the sessions' report entries.
+fn write_sessions(
+    cfg: &Config,
+    out: &Path,
+    d: &landscaper_design::Designed,
+    packed: &landscaper_pack::Packed,
+) -> Result<Vec<crate::report::SessionRecord>, Error> {
+    use landscaper_model::config::Format;
+    let write = |rel: &str, bytes: &[u8]| {
+        let path = out.join(rel);
+        write_atomic(&path, bytes).map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))
+    };
+    let mut keep = std::collections::BTreeSet::new();
+    let mut records = Vec::new();
+    for s in &packed.sessions {
+        let file = landscaper_pack::files::threemf_path(s);
+        write(&file, &landscaper_pack::session_3mf(d, s))?;
+        keep.insert(file.trim_start_matches("sessions/").to_string());
+        if cfg.output.formats.contains(&Format::Stl) {
+            let stl = landscaper_pack::files::stl_path(s);
+            write(&stl, &landscaper_pack::session_stl(d, s))?;
+            keep.insert(stl.trim_start_matches("sessions/").to_string());
+        }
+        records.push(crate::report::SessionRecord {
+            index: s.index,
+            material: s.material.clone(),
+            file,
+            pieces: s.placements.iter().map(|p| p.code.clone()).collect(),
+            filament_g: s.filament_g,
+            print_minutes: s.print_minutes,
+            bed_fill: s.bed_fill,
+        });
+    }
+    remove_stale(&out.join("sessions"), &[".3mf", ".stl"], &keep);
+    let params = crate::pipeline::pack_params(cfg);
+    write("sessions.svg", landscaper_pack::sessions_svg(packed, &params).as_bytes())?;
+    let assembly = landscaper_pack::assembly_svg(d, packed);
+    write("assembly.svg", assembly.as_bytes())?;
+    let png = landscaper_pack::assembly_png(&assembly).map_err(|e| Error::Internal(e.to_string()))?;
+    write("assembly.png", &png)?;
+    for u in &packed.unplaced {
+        tracing::warn!("piece {} is in no print session: {}", u.code, u.reason);
+    }
+    Ok(records)
 }
 
 /// Writes `OUT/pieces/<code>.stl` and `OUT/model.3mf` (as the config's
@@ -184,20 +262,15 @@ fn write_pieces(cfg: &Config, out: &Path, d: &landscaper_design::Designed) -> Re
             size_mm: piece.size_mm,
             triangles: piece.solid.triangles.len(),
             volume_mm3: piece.volume_mm3,
+            label_mm: piece.label_mm,
+            session: None,
             problem,
         });
     }
     // Pieces of an earlier build with other codes would mislead: remove them.
     let current: std::collections::BTreeSet<String> =
         d.pieces.iter().filter(printable).map(|p| format!("{}.stl", p.code)).collect();
-    if let Ok(entries) = std::fs::read_dir(out.join("pieces")) {
-        for e in entries.flatten() {
-            let name = e.file_name().to_string_lossy().into_owned();
-            if name.ends_with(".stl") && !current.contains(&name) {
-                let _ = std::fs::remove_file(e.path());
-            }
-        }
-    }
+    remove_stale(&out.join("pieces"), &[".stl"], &current);
     if cfg.output.formats.contains(&Format::ThreeMf) {
         let objects: Vec<_> = d
             .pieces

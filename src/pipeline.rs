@@ -8,13 +8,13 @@
 //! | mark | `priorities` (as class indices), `min_overlap_mm2` | ingest, triangulate |
 //! | segment | `printer.bed`, `printer.margin_mm`, `segmentation` | ingest, triangulate, mark |
 //! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent; printer height and bed; `labels` | ingest, triangulate, segment |
-//!
-//! `pack` joins this table when it lands; see ARCHITECTURE.md.
+//! | pack | `printer` (bed, margin, height), `pack` (spacing, rotations, estimate) | design |
 
 use landscaper_design::{DesignError, DesignParams, Designed, LayerStyle};
 use landscaper_ingest::{IngestError, IngestParams, Ingested};
 use landscaper_mark::{MarkError, MarkParams, Marked};
 use landscaper_model::Config;
+use landscaper_pack::{PackError, PackParams, Packed};
 use landscaper_segment::{SegError, SegParams, SegmentOutput};
 use landscaper_triangulate::{TriError, TriParams, Triangulated};
 use petgraph::graph::NodeIndex;
@@ -35,6 +35,28 @@ pub struct Pipeline {
     pub segment: NodeIndex,
     /// The design stage.
     pub design: NodeIndex,
+    /// The pack stage.
+    pub pack: NodeIndex,
+}
+
+impl From<PackError> for RunError {
+    fn from(e: PackError) -> RunError {
+        match e {
+            PackError::BadParams(_) | PackError::DuplicateCode(_) => RunError::Input(format!("pack: {e}")),
+            _ => RunError::Internal(format!("pack: {e}")),
+        }
+    }
+}
+
+/// The parts of a config that pack reads.
+pub fn pack_params(cfg: &Config) -> PackParams {
+    PackParams {
+        spacing_mm: cfg.pack.spacing_mm,
+        rotation_step_deg: cfg.pack.rotation_step_deg,
+        layer_height_mm: cfg.pack.layer_height_mm,
+        infill: cfg.pack.infill,
+        ..PackParams::from_printer(&cfg.printer)
+    }
 }
 
 impl From<DesignError> for RunError {
@@ -235,6 +257,17 @@ impl Pipeline {
             ),
             &[ingest, triangulate, segment],
         );
-        Pipeline { dag, ingest, triangulate, mark, segment, design }
+        let pp = pack_params(cfg);
+        let pack = dag.add(
+            Node::new(
+                "pack",
+                landscaper_pack::VERSION,
+                params(&pp),
+                move |i, progress| Ok(landscaper_pack::pack(i.get::<Designed>(0), &pp, progress)?),
+                |p: &Packed| params(&p.summary),
+            ),
+            &[design],
+        );
+        Pipeline { dag, ingest, triangulate, mark, segment, design, pack }
     }
 }

@@ -18,12 +18,54 @@ pub struct Report {
     pub stages: Vec<StageRecord>,
     /// One entry per printable piece.
     pub pieces: Vec<PieceRecord>,
+    /// The print sessions, one material each.
+    pub sessions: Vec<SessionRecord>,
+    /// Pieces in no session, and why.
+    pub unplaced: Vec<landscaper_pack::Unplaced>,
+    /// Sums over the sessions.
+    pub totals: Totals,
+}
+
+/// A print session in `report.json`.
+#[derive(Debug, Serialize)]
+pub struct SessionRecord {
+    /// 1, 2, …: the order to print in.
+    pub index: usize,
+    /// Its one material.
+    pub material: String,
+    /// Its 3MF plate, relative to the output directory (an STL beside it).
+    pub file: String,
+    /// The codes of its pieces.
+    pub pieces: Vec<String>,
+    /// Filament (g of PLA).
+    pub filament_g: f64,
+    /// Estimated print time (minutes).
+    pub print_minutes: f64,
+    /// Fraction of the bed covered by the pieces' footprints.
+    pub bed_fill: f64,
+}
+
+/// Sums over all sessions.
+#[derive(Debug, Serialize)]
+pub struct Totals {
+    /// Printable pieces.
+    pub pieces: usize,
+    /// Print sessions.
+    pub sessions: usize,
+    /// Sessions saved against printing one piece per session (fraction).
+    pub session_reduction: f64,
+    /// Filament (g of PLA).
+    pub filament_g: f64,
+    /// Filament (m of 1.75 mm).
+    pub filament_m: f64,
+    /// Estimated print time (minutes), setup of each session included.
+    pub print_minutes: f64,
 }
 
 /// A piece in `report.json`.
 #[derive(Debug, Serialize)]
 pub struct PieceRecord {
-    /// Its code (also engraved on it, in a later issue).
+    /// Its code (engraved into its bottom where it fits; see `label_mm`).
     pub code: String,
     /// The layer (class name, or `base`).
     pub layer: String,
@@ -37,8 +79,12 @@ pub struct PieceRecord {
     pub triangles: usize,
     /// Volume in mm³.
     pub volume_mm3: f64,
-    /// Why the piece has no file: it failed the mesh check (a known design
-    /// defect being worked on); its solid is not written.
+    /// Letter height (mm) of the code engraved into its bottom, if it is.
+    pub label_mm: Option<f64>,
+    /// The print session it is in.
+    pub session: Option<usize>,
+    /// Why the piece has no file: it failed the mesh check; its solid is not
+    /// written.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub problem: Option<String>,
 }

@@ -8,7 +8,7 @@ fn report(out: &std::path::Path) -> serde_json::Value {
 }
 
 /// The stages in the order they run.
-const STAGES: [&str; 5] = ["ingest", "triangulate", "mark", "segment", "design"];
+const STAGES: [&str; 6] = ["ingest", "triangulate", "mark", "segment", "design", "pack"];
 
 /// The cache states when the first `k` stages hit and the rest rerun.
 fn hits(k: usize) -> Vec<(String, String)> {
@@ -69,13 +69,28 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let first = std::fs::read(out.join("debug/ingest.geojson")).unwrap();
     let first_mark = std::fs::read(out.join("debug/mark.geojson")).unwrap();
     let first_svg = std::fs::read(out.join("segments.svg")).unwrap();
+    // Session plates and the assembly guide, to compare with the later builds.
+    let packed_files = |out: &std::path::Path| -> Vec<(String, Vec<u8>)> {
+        let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(out.join("sessions"))
+            .unwrap()
+            .flatten()
+            .map(|e| (e.file_name().to_string_lossy().into_owned(), std::fs::read(e.path()).unwrap()))
+            .collect();
+        v.sort();
+        for f in ["assembly.svg", "sessions.svg", "assembly.png", "model.3mf"] {
+            v.push((f.to_string(), std::fs::read(out.join(f)).unwrap()));
+        }
+        v
+    };
+    let first_packed = packed_files(&out);
+    assert!(first_packed.len() > 10, "{} session files", first_packed.len());
     assert!(String::from_utf8_lossy(&first_svg).contains("B-C1R1"), "the base's first piece is drawn with its code");
     let gj: serde_json::Value = serde_json::from_slice(&first).unwrap();
     assert!(gj["features"].as_array().unwrap().len() > 20);
 
     let o = build(&cfg, &out, &cache, &["--debug-geojson"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(cache_states(&report(&out)), hits(5));
+    assert_eq!(cache_states(&report(&out)), hits(6));
     assert_eq!(report(&out)["stages"][0]["summary"], r["stages"][0]["summary"], "a hit reports the same summary");
     // Deterministic: a warm build writes the same bytes as the cold one, and so does an uncached one.
     assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);
@@ -88,6 +103,8 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     assert_eq!(std::fs::read(out.join("debug/mark.geojson")).unwrap(), first_mark);
 
     assert_eq!(std::fs::read(out.join("segments.svg")).unwrap(), first_svg);
+    // Packing and every file written from it are deterministic too.
+    assert!(packed_files(&out) == first_packed, "session files, assembly guide or model.3mf differ between builds");
     assert!(out.join("debug/segment.geojson").exists());
 
     // Every piece is a closed, manifold, outward solid that fits the printer
@@ -115,7 +132,7 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = landscaper(&["cache", "gc", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("removed 0 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
     let o = landscaper(&["cache", "clear", "--cache-dir", cache.to_str().unwrap()]);
-    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 5 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 6 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
 }
 
 #[test]
@@ -169,7 +186,7 @@ fn changing_one_parameter_reruns_only_the_stages_below_it() {
         cache_states(&report(&out))
     };
     run("");
-    assert_eq!(run(""), hits(5));
+    assert_eq!(run(""), hits(6));
     // mark reads the priorities; nothing above it does.
     let prio = r#""priorities": ["water", "forest"],"#;
     assert_eq!(run(prio), hits(2));
@@ -182,7 +199,10 @@ fn changing_one_parameter_reruns_only_the_stages_below_it() {
     // Ingest reads the scale; everything is below it.
     let scale = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.3,"#;
     assert_eq!(run(scale), hits(0));
-    // The fit offset is read by design alone: everything above it is a hit.
+    // The fit offset is read by design alone: design and pack rerun, everything above them hits.
     let offset = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5,"#;
     assert_eq!(run(offset), hits(4));
+    // The packing spacing is read by pack alone.
+    let spacing = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "pack": { "spacing_mm": 4 },"#;
+    assert_eq!(run(spacing), hits(5));
 }

@@ -1,0 +1,112 @@
+//! The session files: one 3MF and one STL per plate, the pieces at their
+//! packed positions (bed coordinates, lowest point at z = 0).
+
+use std::collections::HashMap;
+
+use landscaper_design::{stl::stl_bytes, threemf::threemf_bytes, Designed, DesignedPiece, Solid};
+
+use crate::geom::Rot;
+use crate::types::{Placement, Session};
+
+/// The file-name form of a material: lowercase, every run of characters other
+/// than ASCII letters and digits one `-`, none at the ends (`PLA blue` →
+/// `pla-blue`); `material` if nothing is left.
+pub fn slug(material: &str) -> String {
+    let mut s = String::new();
+    for ch in material.chars() {
+        if ch.is_ascii_alphanumeric() {
+            s.push(ch.to_ascii_lowercase());
+        } else if !s.is_empty() && !s.ends_with('-') {
+            s.push('-');
+        }
+    }
+    while s.ends_with('-') {
+        s.pop();
+    }
+    if s.is_empty() {
+        "material".into()
+    } else {
+        s
+    }
+}
+
+/// The file stem of session `index` (1-based): `01-pla-blue`.
+pub fn file_stem(index: usize, material: &str) -> String {
+    format!("{index:02}-{}", slug(material))
+}
+
+/// The path of a session's 3MF relative to the output directory.
+pub fn threemf_path(session: &Session) -> String {
+    format!("sessions/{}.3mf", session.file_stem)
+}
+
+/// The path of a session's STL relative to the output directory.
+pub fn stl_path(session: &Session) -> String {
+    format!("sessions/{}.stl", session.file_stem)
+}
+
+/// A solid moved to its placement: rotated about z through the model
+/// origin, then translated.
+pub fn place_solid(solid: &Solid, p: &Placement) -> Solid {
+    let r = Rot::deg(p.angle_deg);
+    let t = p.translate;
+    Solid {
+        vertices: solid
+            .vertices
+            .iter()
+            .map(|v| {
+                let q = r.apply([v[0], v[1]]);
+                [q[0] + t[0], q[1] + t[1], v[2] + t[2]]
+            })
+            .collect(),
+        triangles: solid.triangles.clone(),
+    }
+}
+
+fn by_code(designed: &Designed) -> HashMap<&str, &DesignedPiece> {
+    designed.pieces.iter().map(|p| (p.code.as_str(), p)).collect()
+}
+
+/// The session's pieces as placed on the bed, (code, solid), in placement
+/// order. Placements whose code is not in `designed` are left out.
+pub fn session_solids(designed: &Designed, session: &Session) -> Vec<(String, Solid)> {
+    let pieces = by_code(designed);
+    session
+        .placements
+        .iter()
+        .filter_map(|p| pieces.get(p.code.as_str()).map(|d| (p.code.clone(), place_solid(&d.solid, p))))
+        .collect()
+}
+
+/// The session's plate as a 3MF: one object per piece, named by its code,
+/// with the session's material and colour.
+pub fn session_3mf(designed: &Designed, session: &Session) -> Vec<u8> {
+    let solids = session_solids(designed, session);
+    let objects: Vec<(String, &Solid, [u8; 3], String)> =
+        solids.iter().map(|(code, s)| (code.clone(), s, session.color, session.material.clone())).collect();
+    threemf_bytes(&objects)
+}
+
+/// The session's plate as one binary STL (every piece a shell of it).
+pub fn session_stl(designed: &Designed, session: &Session) -> Vec<u8> {
+    let mut all = Solid { vertices: Vec::new(), triangles: Vec::new() };
+    for (_, s) in session_solids(designed, session) {
+        let off = all.vertices.len() as u32;
+        all.vertices.extend(s.vertices);
+        all.triangles.extend(s.triangles.into_iter().map(|t| t.map(|v| v + off)));
+    }
+    stl_bytes(&all, &session.file_stem)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slugs() {
+        assert_eq!(slug("PLA blue"), "pla-blue");
+        assert_eq!(slug("  PLA / Grün (matt) "), "pla-gr-n-matt");
+        assert_eq!(slug("---"), "material");
+        assert_eq!(file_stem(3, "PETG"), "03-petg");
+    }
+}

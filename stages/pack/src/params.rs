@@ -1,0 +1,184 @@
+//! The parameters of the pack stage: the printer, the packing and the
+//! constants of the print estimate ([`crate::estimate`]).
+
+use landscaper_model::config::Bed;
+use serde::{Deserialize, Serialize};
+
+use crate::PackError;
+
+/// Parameters of the pack stage. Every field has a default ([`Default`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PackParams {
+    /// The printer's bed: rectangle `[width, depth]` or circle (diameter), mm.
+    /// Bed coordinates have their origin at the bed's corner (of the bounding
+    /// square, for a circle).
+    pub bed: Bed,
+    /// Margin kept free along the bed's edge (mm).
+    pub margin_mm: f64,
+    /// The printer's maximum print height (mm): taller pieces are not placed.
+    pub max_height_mm: f64,
+    /// Least distance between two pieces of one session (mm).
+    pub spacing_mm: f64,
+    /// Rotations about z tried for every piece: every `rotation_step_deg`
+    /// degrees, plus the angles of the piece's minimum-area bounding rectangle.
+    pub rotation_step_deg: f64,
+    /// Cell size of the occupancy raster the placement searches (mm). Smaller
+    /// packs tighter (pieces lose at most one cell each to the raster) and
+    /// takes longer.
+    pub grid_mm: f64,
+    /// Layer height (mm).
+    pub layer_height_mm: f64,
+    /// Infill: the filled fraction of a piece's inside (0..1).
+    pub infill: f64,
+    /// Number of perimeters (walls) around every layer.
+    pub perimeters: u32,
+    /// Extrusion width of a perimeter (mm).
+    pub perimeter_width_mm: f64,
+    /// Solid layers on top of a piece.
+    pub top_layers: u32,
+    /// Solid layers at the bottom of a piece.
+    pub bottom_layers: u32,
+    /// Density of the support under overhangs (fraction of the volume between
+    /// a downward-facing surface and the bed that is filled).
+    pub support_density: f64,
+    /// How far (mm) support reaches beyond an overhang's outline, on average
+    /// (support pillars are at least a few extrusion lines wide).
+    pub support_expand_mm: f64,
+    /// Average volumetric flow while printing (mm³/s): what the extruder
+    /// delivers on average, slow perimeters, travel and acceleration included.
+    pub flow_mm3_s: f64,
+    /// Time of one layer change of the whole plate (s).
+    pub layer_change_s: f64,
+    /// Travel and retraction overhead per piece and layer (s).
+    pub piece_layer_s: f64,
+    /// Fixed time per session: heating, homing, levelling, purge line, removing
+    /// the plate (s).
+    pub session_setup_s: f64,
+    /// Filament density (g/cm³); PLA 1.24.
+    pub density_g_cm3: f64,
+    /// Filament diameter (mm).
+    pub filament_diameter_mm: f64,
+}
+
+impl Default for PackParams {
+    /// The paper's MakerGear M2 (200 × 250 mm bed, 5 mm margin, 200 mm high),
+    /// 3 mm spacing, rotations every 15°, a 0.5 mm raster, and PLA at 0.2 mm
+    /// layers, 15 % infill, two 0.45 mm perimeters, 4 top and 3 bottom layers.
+    /// The support and time constants are fitted to PrusaSlicer 2.5's own
+    /// estimates (its default print settings) on the Bayreuth model's
+    /// sessions: filament within about ±20 %, time within about ±25 %.
+    fn default() -> Self {
+        PackParams {
+            bed: Bed::Rectangle([200.0, 250.0]),
+            margin_mm: 5.0,
+            max_height_mm: 200.0,
+            spacing_mm: 3.0,
+            rotation_step_deg: 15.0,
+            grid_mm: 0.5,
+            layer_height_mm: 0.2,
+            infill: 0.15,
+            perimeters: 2,
+            perimeter_width_mm: 0.45,
+            top_layers: 4,
+            bottom_layers: 3,
+            support_density: 0.15,
+            support_expand_mm: 5.0,
+            flow_mm3_s: 2.5,
+            layer_change_s: 2.0,
+            piece_layer_s: 1.0,
+            session_setup_s: 300.0,
+            density_g_cm3: 1.24,
+            filament_diameter_mm: 1.75,
+        }
+    }
+}
+
+impl PackParams {
+    /// The parameters with the printer of a model config.
+    pub fn from_printer(printer: &landscaper_model::config::Printer) -> PackParams {
+        PackParams {
+            bed: printer.bed.clone(),
+            margin_mm: printer.margin_mm,
+            max_height_mm: printer.max_height_mm,
+            ..PackParams::default()
+        }
+    }
+
+    /// Checks that every parameter is usable.
+    pub fn validate(&self) -> Result<(), PackError> {
+        let bad = |m: String| Err(PackError::BadParams(m));
+        let pos = |v: f64| v > 0.0 && v.is_finite();
+        let nonneg = |v: f64| v >= 0.0 && v.is_finite();
+        if !nonneg(self.margin_mm) {
+            return bad(format!("margin_mm must be ≥ 0, not {}", self.margin_mm));
+        }
+        match self.bed {
+            Bed::Rectangle([w, d]) if !(pos(w) && pos(d) && w > 2.0 * self.margin_mm && d > 2.0 * self.margin_mm) => {
+                return bad(format!("bed [{w}, {d}] mm leaves no room inside a {} mm margin", self.margin_mm));
+            }
+            Bed::Circle(dia) if !(pos(dia) && dia > 2.0 * self.margin_mm) => {
+                return bad(format!("bed circle {dia} mm leaves no room inside a {} mm margin", self.margin_mm));
+            }
+            _ => {}
+        }
+        for (name, v) in [
+            ("max_height_mm", self.max_height_mm),
+            ("grid_mm", self.grid_mm),
+            ("layer_height_mm", self.layer_height_mm),
+            ("perimeter_width_mm", self.perimeter_width_mm),
+            ("flow_mm3_s", self.flow_mm3_s),
+            ("density_g_cm3", self.density_g_cm3),
+            ("filament_diameter_mm", self.filament_diameter_mm),
+        ] {
+            if !pos(v) {
+                return bad(format!("{name} must be > 0, not {v}"));
+            }
+        }
+        for (name, v) in [
+            ("spacing_mm", self.spacing_mm),
+            ("support_expand_mm", self.support_expand_mm),
+            ("layer_change_s", self.layer_change_s),
+            ("piece_layer_s", self.piece_layer_s),
+            ("session_setup_s", self.session_setup_s),
+        ] {
+            if !nonneg(v) {
+                return bad(format!("{name} must be ≥ 0, not {v}"));
+            }
+        }
+        for (name, v) in [("infill", self.infill), ("support_density", self.support_density)] {
+            if !(0.0..=1.0).contains(&v) {
+                return bad(format!("{name} must be between 0 and 1, not {v}"));
+            }
+        }
+        if !(self.rotation_step_deg > 0.0 && self.rotation_step_deg <= 360.0) {
+            return bad(format!("rotation_step_deg must be in (0, 360], not {}", self.rotation_step_deg));
+        }
+        if self.grid_mm < 0.05 {
+            return bad(format!("grid_mm must be at least 0.05 mm (the raster gets too large), not {}", self.grid_mm));
+        }
+        let (w, d) = self.bed_size();
+        if w / self.grid_mm > 20_000.0 || d / self.grid_mm > 20_000.0 {
+            return bad(format!(
+                "grid_mm {} is too fine for a {w} × {d} mm bed (more than 20000 cells a side)",
+                self.grid_mm
+            ));
+        }
+        Ok(())
+    }
+
+    /// The bed's outer size `(width, depth)` in mm (a circle's bounding square).
+    pub fn bed_size(&self) -> (f64, f64) {
+        match self.bed {
+            Bed::Rectangle([w, d]) => (w, d),
+            Bed::Circle(dia) => (dia, dia),
+        }
+    }
+
+    /// The bed's area (mm²).
+    pub fn bed_area(&self) -> f64 {
+        match self.bed {
+            Bed::Rectangle([w, d]) => w * d,
+            Bed::Circle(dia) => std::f64::consts::PI * dia * dia / 4.0,
+        }
+    }
+}

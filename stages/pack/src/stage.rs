@@ -1,0 +1,186 @@
+//! The stage function: pieces grouped by material, packed onto plates,
+//! estimated.
+
+use std::collections::BTreeSet;
+
+use landscaper_design::Designed;
+use landscaper_model::ProgressSink;
+use rayon::prelude::*;
+
+use crate::estimate::{self, PieceEstimate};
+use crate::files::file_stem;
+use crate::place::{pack_material, prepare, Bin, Packing, Plate, Prepared};
+use crate::types::{MaterialCount, PackSummary, Packed, Placement, Session, Unplaced};
+use crate::{PackError, PackParams};
+
+/// The packing orders tried per material (largest first by each key):
+/// footprint area, smallest bounding box area, longest extent.
+const ORDERS: [fn(&Prepared) -> f64; 3] = [|p| p.area, |p| p.box_area, |p| p.length];
+
+/// Format version of [`Packed`]; bump when the output changes.
+pub const VERSION: u32 = 1;
+
+/// Runs the pack stage: every piece of `designed` that passed the mesh check,
+/// fits the height limit and the printable area goes into exactly one
+/// session of its material; every other one is in [`Packed::unplaced`] with
+/// the reason.
+pub fn pack(designed: &Designed, params: &PackParams, progress: &dyn ProgressSink) -> Result<Packed, PackError> {
+    params.validate()?;
+    let pieces = &designed.pieces;
+    let mut seen = BTreeSet::new();
+    for p in pieces {
+        if !seen.insert(p.code.as_str()) {
+            return Err(PackError::DuplicateCode(p.code.clone()));
+        }
+    }
+    progress.phase("pack", pieces.len() as u64);
+    let plate = Plate::new(params);
+    // Per piece: why it cannot be placed, or its packing data (in parallel, collected in order).
+    let prepared: Vec<Result<(Prepared, PieceEstimate), String>> = pieces
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| {
+            if let Some(s) = designed.summary.not_manifold.iter().find(|s| s.code == p.code) {
+                return Err(format!("failed the mesh check: {}", s.reason));
+            }
+            let perimeter: f64 = p
+                .footprint
+                .0
+                .iter()
+                .flat_map(|q| std::iter::once(q.exterior()).chain(q.interiors()))
+                .map(|r| geo::Length::length(&geo::Euclidean, r))
+                .sum();
+            let est =
+                estimate::piece(&p.solid, p.volume_mm3, geo::Area::unsigned_area(&p.footprint), perimeter, params);
+            if est.height_mm > params.max_height_mm + 1e-9 {
+                return Err(format!(
+                    "{:.1} mm tall; the printer prints at most {:.1} mm",
+                    est.height_mm, params.max_height_mm
+                ));
+            }
+            prepare(i, &p.footprint, &plate, params.rotation_step_deg).map(|pr| (pr, est))
+        })
+        .collect();
+    let mut unplaced = Vec::new();
+    let mut ready: Vec<Option<(Prepared, PieceEstimate)>> = Vec::with_capacity(pieces.len());
+    for (p, r) in pieces.iter().zip(prepared) {
+        match r {
+            Ok(x) => ready.push(Some(x)),
+            Err(reason) => {
+                progress.inc(1);
+                unplaced.push(Unplaced { code: p.code.clone(), reason });
+                ready.push(None);
+            }
+        }
+    }
+    let mut materials: Vec<&str> = Vec::new();
+    for p in pieces {
+        if !materials.contains(&p.material.as_str()) {
+            materials.push(&p.material);
+        }
+    }
+    let footprints: Vec<_> = pieces.iter().map(|p| &p.footprint).collect();
+    let mut sessions = Vec::new();
+    let mut per_material = Vec::new();
+    for m in materials {
+        let mine: Vec<&Prepared> =
+            ready.iter().flatten().filter(|(pr, _)| pieces[pr.idx].material == m).map(|(pr, _)| pr).collect();
+        // Three orders, packed in parallel; the fewest pieces left out, then
+        // the fewest sessions, then the shortest print time wins (the first of equals).
+        let tries: Vec<Packing> = ORDERS
+            .par_iter()
+            .enumerate()
+            .map(|(k, key)| {
+                let mut order: Vec<&Prepared> = mine.clone();
+                order.sort_by(|a, b| {
+                    key(b).total_cmp(&key(a)).then_with(|| pieces[a.idx].code.cmp(&pieces[b.idx].code))
+                });
+                pack_material(&plate, &order, &footprints, || {
+                    if k == 0 {
+                        progress.inc(1)
+                    }
+                })
+            })
+            .collect();
+        let minutes = |bins: &[Bin]| -> f64 {
+            bins.iter()
+                .map(|b| {
+                    let e: Vec<PieceEstimate> =
+                        b.placed.iter().map(|pl| ready[pl.idx].as_ref().map(|r| r.1).unwrap_or_default()).collect();
+                    estimate::session(&e, params).2
+                })
+                .sum()
+        };
+        let best = (0..tries.len())
+            .min_by(|&a, &b| {
+                let (x, y) = (&tries[a], &tries[b]);
+                (x.1.len(), x.0.len())
+                    .cmp(&(y.1.len(), y.0.len()))
+                    .then(minutes(&x.0).total_cmp(&minutes(&y.0)))
+                    .then(a.cmp(&b))
+            })
+            .unwrap_or(0);
+        let (bins, failed) = tries.into_iter().nth(best).unwrap_or_default();
+        for (idx, reason) in failed {
+            unplaced.push(Unplaced { code: pieces[idx].code.clone(), reason });
+        }
+        let first = sessions.len();
+        for bin in bins {
+            let index = sessions.len() + 1;
+            let mut ests = Vec::new();
+            let mut placements = Vec::new();
+            let (mut area, mut volume) = (0.0, 0.0);
+            for pl in bin.placed {
+                let d = &pieces[pl.idx];
+                let est = ready[pl.idx].as_ref().map(|r| r.1).unwrap_or_default();
+                let z0 = d.solid.vertices.iter().map(|v| v[2]).fold(f64::INFINITY, f64::min);
+                area += geo::Area::unsigned_area(&pl.footprint);
+                volume += d.volume_mm3;
+                ests.push(est);
+                placements.push(Placement {
+                    code: d.code.clone(),
+                    angle_deg: pl.deg,
+                    translate: [pl.t[0], pl.t[1], if z0.is_finite() { -z0 } else { 0.0 }],
+                    footprint: pl.footprint,
+                });
+            }
+            let (filament_g, filament_m, print_minutes) = estimate::session(&ests, params);
+            let height_mm = ests.iter().map(|e| e.height_mm).fold(0.0, f64::max);
+            let color = pieces.iter().find(|p| p.material == m).map(|p| p.color).unwrap_or([128; 3]);
+            sessions.push(Session {
+                index,
+                material: m.to_string(),
+                color,
+                file_stem: file_stem(index, m),
+                placements,
+                bed_fill: area / params.bed_area(),
+                volume_mm3: volume,
+                filament_g,
+                filament_m,
+                print_minutes,
+                height_mm,
+            });
+        }
+        let mine = &sessions[first..];
+        per_material.push(MaterialCount {
+            material: m.to_string(),
+            pieces: mine.iter().map(|s| s.placements.len()).sum(),
+            sessions: mine.len(),
+            filament_g: mine.iter().map(|s| s.filament_g).sum(),
+            print_minutes: mine.iter().map(|s| s.print_minutes).sum(),
+        });
+    }
+    let placed: usize = sessions.iter().map(|s| s.placements.len()).sum();
+    let summary = PackSummary {
+        sessions: sessions.len(),
+        pieces: placed,
+        one_piece_per_session: placed,
+        session_reduction: if placed > 0 { 1.0 - sessions.len() as f64 / placed as f64 } else { 0.0 },
+        unplaced: unplaced.len(),
+        filament_g: sessions.iter().map(|s| s.filament_g).sum(),
+        filament_m: sessions.iter().map(|s| s.filament_m).sum(),
+        print_minutes: sessions.iter().map(|s| s.print_minutes).sum(),
+        per_material,
+    };
+    Ok(Packed { sessions, unplaced, summary })
+}

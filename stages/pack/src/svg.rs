@@ -1,0 +1,316 @@
+//! The pictures: every session's plate ([`sessions_svg`]) and the assembly
+//! guide ([`assembly_svg`]). Deterministic text; coordinates in mm, y up in
+//! the model and on the bed, so flipped for SVG.
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+
+use geo_types::MultiPolygon;
+use landscaper_design::Designed;
+use landscaper_model::config::Bed;
+
+use crate::geom::{bbox, Pt};
+use crate::label::label_point;
+use crate::{PackParams, Packed};
+
+/// Escapes text for XML.
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// `#rrggbb`.
+fn hex(c: [u8; 3]) -> String {
+    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+}
+
+/// A darker shade for outlines (so white and pale materials show).
+fn dark(c: [u8; 3]) -> [u8; 3] {
+    c.map(|v| (v as f64 * 0.55) as u8)
+}
+
+/// A number for SVG: two decimals, no trailing zeros, no `-0`.
+fn n(v: f64) -> String {
+    let s = format!("{:.2}", v);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+/// A path `d` of a multipolygon mapped by `f` (even-odd fill keeps holes open).
+fn path_d(mp: &MultiPolygon<f64>, f: &dyn Fn(f64, f64) -> Pt) -> String {
+    let mut d = String::new();
+    for p in &mp.0 {
+        for ring in std::iter::once(p.exterior()).chain(p.interiors()) {
+            let pts = &ring.0;
+            let m = pts.len().saturating_sub(1).max(1).min(pts.len());
+            for (i, c) in pts[..m].iter().enumerate() {
+                let q = f(c.x, c.y);
+                let _ = write!(d, "{}{} {}", if i == 0 { "M" } else { "L" }, n(q[0]), n(q[1]));
+            }
+            d.push('Z');
+        }
+    }
+    d
+}
+
+/// A label's font size so that `text` fits in a circle of radius `r`
+/// (average glyph width 0.6 em), clamped to `[lo, hi]`.
+fn font_size(text: &str, r: f64, lo: f64, hi: f64) -> f64 {
+    let len = text.chars().count().max(1) as f64;
+    (r / ((0.3 * len).powi(2) + 0.25).sqrt()).clamp(lo, hi)
+}
+
+/// A `<text>` element centred at `p`.
+fn text(out: &mut String, p: Pt, size: f64, fill: &str, s: &str) {
+    let _ = writeln!(
+        out,
+        r#"<text x="{}" y="{}" font-size="{}" text-anchor="middle" dominant-baseline="central" fill="{fill}">{}</text>"#,
+        n(p[0]),
+        n(p[1]),
+        n(size),
+        escape(s)
+    );
+}
+
+/// A `<text>` element starting at `p` (left aligned, baseline at `p`).
+fn text_left(out: &mut String, p: Pt, size: f64, fill: &str, s: &str) {
+    let _ = writeln!(
+        out,
+        r#"<text x="{}" y="{}" font-size="{}" fill="{fill}">{}</text>"#,
+        n(p[0]),
+        n(p[1]),
+        n(size),
+        escape(s)
+    );
+}
+
+const HEAD: &str = r#"font-family="DejaVu Sans, Arial, Helvetica, sans-serif""#;
+
+/// Every session's plate in a grid (at most four a row): the bed, its
+/// margin (dashed), the pieces in the session's colour with their codes,
+/// and a title with the session's figures.
+pub fn sessions_svg(packed: &Packed, params: &PackParams) -> String {
+    let (bw, bd) = params.bed_size();
+    let (gap, title) = (10.0, 14.0);
+    let cols = packed.sessions.len().clamp(1, 4);
+    let rows = packed.sessions.len().div_ceil(cols).max(1);
+    let (cw, ch) = (bw + gap, bd + gap + title);
+    let (w, h) = (cols as f64 * cw + gap, rows as f64 * ch + gap);
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}mm" height="{}mm" viewBox="0 0 {} {}" {HEAD}>"#,
+        n(w),
+        n(h),
+        n(w),
+        n(h)
+    );
+    let _ = writeln!(o, r#"<rect width="{}" height="{}" fill="white"/>"#, n(w), n(h));
+    for (k, s) in packed.sessions.iter().enumerate() {
+        let (ox, oy) = (gap + (k % cols) as f64 * cw, gap + (k / cols) as f64 * ch + title);
+        let f = move |x: f64, y: f64| [ox + x, oy + bd - y];
+        let _ = writeln!(o, r#"<g id="session-{}">"#, s.index);
+        text_left(
+            &mut o,
+            [ox, oy - 4.0],
+            5.0,
+            "black",
+            &format!(
+                "{} · {} pieces · {:.0} % · {:.0} g · {:.1} h",
+                s.file_stem,
+                s.placements.len(),
+                100.0 * s.bed_fill,
+                s.filament_g,
+                s.print_minutes / 60.0
+            ),
+        );
+        let m = params.margin_mm;
+        match params.bed {
+            Bed::Rectangle(_) => {
+                let _ = writeln!(
+                    o,
+                    r##"<rect x="{}" y="{}" width="{}" height="{}" fill="#f4f4f4" stroke="#333" stroke-width="0.6"/>"##,
+                    n(ox),
+                    n(oy),
+                    n(bw),
+                    n(bd)
+                );
+                let _ = writeln!(
+                    o,
+                    r##"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#999" stroke-width="0.3" stroke-dasharray="2 2"/>"##,
+                    n(ox + m),
+                    n(oy + m),
+                    n(bw - 2.0 * m),
+                    n(bd - 2.0 * m)
+                );
+            }
+            Bed::Circle(dia) => {
+                let c = f(dia / 2.0, dia / 2.0);
+                let _ = writeln!(
+                    o,
+                    r##"<circle cx="{}" cy="{}" r="{}" fill="#f4f4f4" stroke="#333" stroke-width="0.6"/>"##,
+                    n(c[0]),
+                    n(c[1]),
+                    n(dia / 2.0)
+                );
+                let _ = writeln!(
+                    o,
+                    r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#999" stroke-width="0.3" stroke-dasharray="2 2"/>"##,
+                    n(c[0]),
+                    n(c[1]),
+                    n(dia / 2.0 - m)
+                );
+            }
+        }
+        for p in &s.placements {
+            let _ = writeln!(
+                o,
+                r#"<path d="{}" fill="{}" fill-opacity="0.7" fill-rule="evenodd" stroke="{}" stroke-width="0.4"/>"#,
+                path_d(&p.footprint, &f),
+                hex(s.color),
+                hex(dark(s.color))
+            );
+        }
+        for p in &s.placements {
+            let (c, r) = label_point(&p.footprint);
+            text(&mut o, f(c[0], c[1]), font_size(&p.code, r, 1.5, 8.0), "black", &p.code);
+        }
+        o.push_str("</g>\n");
+    }
+    o.push_str("</svg>\n");
+    o
+}
+
+/// The layers of `designed` in the order to place them: the base (the first
+/// piece's layer, the base being first in the design output) first, then
+/// the others in order of first appearance.
+pub fn layer_order(designed: &Designed) -> Vec<String> {
+    let mut order: Vec<String> = Vec::new();
+    for p in &designed.pieces {
+        if !order.contains(&p.layer) {
+            order.push(p.layer.clone());
+        }
+    }
+    if let Some(i) = order.iter().position(|l| l == "base") {
+        let b = order.remove(i);
+        order.insert(0, b);
+    }
+    order
+}
+
+/// The assembly guide: the model from above, one panel per step (the base
+/// first, then the layers in the design output's order). A step's pieces are
+/// outlined in their material's colour with their code at their pole of
+/// inaccessibility; what earlier steps placed is shown grey. Pieces not in any
+/// session are dashed. A legend lists the steps: colour, layer, material,
+/// pieces. Every piece's code is one `<text>` element.
+pub fn assembly_svg(designed: &Designed, packed: &Packed) -> String {
+    let layers = layer_order(designed);
+    let printed: BTreeSet<&str> =
+        packed.sessions.iter().flat_map(|s| s.placements.iter().map(|p| p.code.as_str())).collect();
+    let all = bbox(designed.pieces.iter().flat_map(|p| {
+        p.footprint.0.iter().flat_map(|q| q.exterior().0.iter().map(|c| [c.x, c.y])).collect::<Vec<_>>()
+    }))
+    .unwrap_or([[0.0, 0.0], [100.0, 100.0]]);
+    let (mw, mh) = ((all[1][0] - all[0][0]).max(1.0), (all[1][1] - all[0][1]).max(1.0));
+    let unit = mw.max(mh) / 100.0; // 1 % of the model's size, for strokes and text
+    let (gap, title) = (6.0 * unit, 7.0 * unit);
+    let cols = layers.len().clamp(1, 3);
+    let rows = layers.len().div_ceil(cols).max(1);
+    let (cw, ch) = (mw + gap, mh + gap + title);
+    let legend_h = (layers.len() as f64 + 1.5) * 6.0 * unit + gap;
+    let (w, h) = (cols as f64 * cw + gap, rows as f64 * ch + gap + legend_h);
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" viewBox="0 0 {} {}" {HEAD}>"#,
+        n(1200.0 * w / w.max(h)),
+        n(1200.0 * h / w.max(h)),
+        n(w),
+        n(h)
+    );
+    let _ = writeln!(o, r#"<rect width="{}" height="{}" fill="white"/>"#, n(w), n(h));
+    let (sw, fs_title) = (0.25 * unit, 4.0 * unit);
+    // A panel's frame: the model's box corner at (0, 0), y down.
+    let f = move |x: f64, y: f64| [x - all[0][0], all[1][1] - y];
+    // Every layer but the last once in grey, for the later panels to show as placed.
+    o.push_str("<defs>\n");
+    for (k, layer) in layers.iter().enumerate().take(layers.len().saturating_sub(1)) {
+        let _ = writeln!(o, r##"<g id="placed-{}" fill="#e6e6e6" stroke="#bbbbbb" stroke-width="{}">"##, k + 1, n(sw));
+        for p in designed.pieces.iter().filter(|p| &p.layer == layer) {
+            let _ = writeln!(o, r#"<path d="{}" fill-rule="evenodd"/>"#, path_d(&p.footprint, &f));
+        }
+        o.push_str("</g>\n");
+    }
+    o.push_str("</defs>\n");
+    for (k, layer) in layers.iter().enumerate() {
+        let (ox, oy) = (gap + (k % cols) as f64 * cw, gap + (k / cols) as f64 * ch + title);
+        let mine: Vec<_> = designed.pieces.iter().filter(|p| &p.layer == layer).collect();
+        let _ = writeln!(o, r#"<g id="step-{}" transform="translate({} {})">"#, k + 1, n(ox), n(oy));
+        let material = mine.first().map(|p| p.material.as_str()).unwrap_or("");
+        let head = if material == layer.as_str() {
+            format!("Step {}: {layer}", k + 1)
+        } else {
+            format!("Step {}: {layer} ({material})", k + 1)
+        };
+        let fit = (mw / (0.62 * head.chars().count() as f64)).min(fs_title);
+        text_left(&mut o, [0.0, -1.5 * unit], fit, "black", &head);
+        for j in 0..k {
+            let _ = writeln!(o, r##"<use href="#placed-{}"/>"##, j + 1);
+        }
+        for p in &mine {
+            let dash = if printed.contains(p.code.as_str()) {
+                String::new()
+            } else {
+                format!(r#" stroke-dasharray="{} {}""#, n(unit), n(unit))
+            };
+            let _ = writeln!(
+                o,
+                r#"<path d="{}" fill="{}" fill-opacity="0.55" fill-rule="evenodd" stroke="{}" stroke-width="{}"{dash}/>"#,
+                path_d(&p.footprint, &f),
+                hex(p.color),
+                hex(dark(p.color)),
+                n(sw * 2.0)
+            );
+        }
+        for p in &mine {
+            let (c, r) = label_point(&p.footprint);
+            text(&mut o, f(c[0], c[1]), font_size(&p.code, r, 0.6 * unit, 4.0 * unit), "black", &p.code);
+        }
+        o.push_str("</g>\n");
+    }
+    // The legend.
+    let ly = gap + rows as f64 * ch;
+    let _ = writeln!(o, r#"<g id="legend">"#);
+    text_left(&mut o, [gap, ly + 4.0 * unit], fs_title, "black", "Assembly: place the steps in order");
+    for (k, layer) in layers.iter().enumerate() {
+        let mine: Vec<_> = designed.pieces.iter().filter(|p| &p.layer == layer).collect();
+        let Some(first) = mine.first() else { continue };
+        let y = ly + (k as f64 + 1.5) * 6.0 * unit;
+        let _ = writeln!(
+            o,
+            r#"<rect x="{}" y="{}" width="{}" height="{}" fill="{}" stroke="{}" stroke-width="{}"/>"#,
+            n(gap),
+            n(y),
+            n(4.0 * unit),
+            n(4.0 * unit),
+            hex(first.color),
+            hex(dark(first.color)),
+            n(sw)
+        );
+        let left_out = mine.iter().filter(|p| !printed.contains(p.code.as_str())).count();
+        let note = if left_out > 0 { format!(", {left_out} not printed (dashed)") } else { String::new() };
+        text_left(
+            &mut o,
+            [gap + 6.0 * unit, y + 3.3 * unit],
+            3.5 * unit,
+            "black",
+            &format!("{}. {layer}: {}, {} pieces{note}", k + 1, first.material, mine.len()),
+        );
+    }
+    o.push_str("</g>\n</svg>\n");
+    o
+}

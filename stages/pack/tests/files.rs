@@ -1,0 +1,185 @@
+//! The session files and pictures: the 3MF opens as a zip with one named
+//! object per piece inside the bed, the STL holds the plate, the SVGs name
+//! every piece, the PNG renders, and PrusaSlicer slices a session.
+
+mod common;
+
+use std::io::Read;
+
+use common::*;
+use landscaper_design::{Designed, SkippedPiece};
+use landscaper_model::NoProgress;
+use landscaper_pack::{assembly_png, assembly_svg, pack, session_3mf, session_stl, sessions_svg, PackParams, Packed};
+
+fn sample() -> (Designed, Packed, PackParams) {
+    let mut d = mixed(40);
+    d.summary.not_manifold.push(SkippedPiece { code: d.pieces[5].code.clone(), reason: "1 non-manifold edge".into() });
+    let p = PackParams::default();
+    let packed = pack(&d, &p, &NoProgress).unwrap();
+    (d, packed, p)
+}
+
+/// The `name="…"` attributes and vertices (x, y, z) of each object of a 3MF.
+fn read_3mf(bytes: &[u8]) -> Vec<(String, Vec<[f64; 3]>)> {
+    let mut z = zip::ZipArchive::new(std::io::Cursor::new(bytes)).expect("a zip");
+    for name in ["[Content_Types].xml", "_rels/.rels"] {
+        assert!(z.by_name(name).is_ok(), "{name} missing");
+    }
+    let mut xml = String::new();
+    z.by_name("3D/3dmodel.model").expect("model").read_to_string(&mut xml).unwrap();
+    let attr = |s: &str, a: &str| -> String {
+        let k = format!("{a}=\"");
+        let i = s.find(&k).unwrap() + k.len();
+        s[i..i + s[i..].find('"').unwrap()].to_string()
+    };
+    xml.split("<object ")
+        .skip(1)
+        .map(|obj| {
+            let name = attr(obj, "name");
+            let verts = obj
+                .split("<vertex ")
+                .skip(1)
+                .map(|v| ["x", "y", "z"].map(|k| attr(v, k).parse::<f64>().unwrap()))
+                .collect();
+            (name, verts)
+        })
+        .collect()
+}
+
+#[test]
+fn threemf_has_one_object_per_piece_inside_the_bed() {
+    let (d, packed, p) = sample();
+    let (w, dd) = p.bed_size();
+    for s in &packed.sessions {
+        let objects = read_3mf(&session_3mf(&d, s));
+        let names: Vec<&str> = objects.iter().map(|o| o.0.as_str()).collect();
+        let codes: Vec<&str> = s.placements.iter().map(|p| p.code.as_str()).collect();
+        assert_eq!(names, codes);
+        for (name, verts) in &objects {
+            assert!(!verts.is_empty());
+            let zmin = verts.iter().map(|v| v[2]).fold(f64::INFINITY, f64::min);
+            assert!(zmin.abs() < 1e-6, "{name}: lowest at {zmin}");
+            for v in verts {
+                assert!(v[0] >= 0.0 && v[0] <= w && v[1] >= 0.0 && v[1] <= dd && v[2] >= -1e-6, "{name}: {v:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn stl_is_the_plate() {
+    let (d, packed, p) = sample();
+    let (w, dd) = p.bed_size();
+    let s = &packed.sessions[1];
+    let (solid, _) = landscaper_design::stl::read_stl(&session_stl(&d, s)).expect("a binary STL");
+    let tris: usize =
+        s.placements.iter().map(|pl| d.pieces.iter().find(|x| x.code == pl.code).unwrap().solid.triangles.len()).sum();
+    assert_eq!(solid.triangles.len(), tris);
+    for v in &solid.vertices {
+        assert!(v[0] >= p.margin_mm - 1e-3 && v[0] <= w - p.margin_mm + 1e-3 && v[1] >= 0.0 && v[1] <= dd);
+    }
+}
+
+#[test]
+fn not_manifold_pieces_are_left_out() {
+    let (d, packed, _) = sample();
+    let code = &d.pieces[5].code;
+    assert!(packed.sessions.iter().all(|s| s.placements.iter().all(|p| &p.code != code)));
+    let u = packed.unplaced.iter().find(|u| &u.code == code).expect("listed");
+    assert!(u.reason.contains("mesh check"));
+}
+
+#[test]
+fn assembly_svg_names_every_piece_once() {
+    let (d, packed, _) = sample();
+    let svg = assembly_svg(&d, &packed);
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    let texts: Vec<&str> =
+        svg.split("<text").skip(1).map(|t| &t[t.find('>').unwrap() + 1..t.find("</text>").unwrap()]).collect();
+    for p in &d.pieces {
+        assert_eq!(texts.iter().filter(|t| **t == p.code).count(), 1, "{}", p.code);
+    }
+    // The steps: the base first, then the layers in order, with a legend.
+    let base = svg.find("Step 1: base").expect("step 1");
+    let forest = svg.find("Step 2: forest").expect("step 2");
+    assert!(base < forest);
+    assert!(svg.contains("1. base: PLA white, 3 pieces"));
+    // The piece left out is dashed and counted in the legend.
+    assert!(svg.contains("stroke-dasharray") && svg.contains("1 not printed"));
+}
+
+#[test]
+fn sessions_svg_shows_every_plate() {
+    let (_, packed, p) = sample();
+    let svg = sessions_svg(&packed, &p);
+    for s in &packed.sessions {
+        assert!(svg.contains(&format!("<g id=\"session-{}\">", s.index)));
+        for pl in &s.placements {
+            assert!(svg.contains(&format!(">{}</text>", pl.code)), "{}", pl.code);
+        }
+    }
+    assert_eq!(svg.matches("<path ").count(), packed.sessions.iter().map(|s| s.placements.len()).sum::<usize>());
+}
+
+#[test]
+fn assembly_png_renders() {
+    let (d, packed, _) = sample();
+    let png = assembly_png(&assembly_svg(&d, &packed)).expect("png");
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    // Width and height from the IHDR chunk: the longer side is the promised size.
+    let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
+    assert_eq!(w.max(h), landscaper_pack::png::ASSEMBLY_PX);
+    assert!(assembly_png("not svg").is_err());
+}
+
+#[test]
+fn prusa_slicer_slices_a_session() {
+    let found = std::process::Command::new("prusa-slicer").arg("--help").env("QT_QPA_PLATFORM", "offscreen").output();
+    if found.is_err() {
+        assert!(std::env::var_os("CI").is_none(), "prusa-slicer is not installed, and CI is set");
+        println!("note: prusa-slicer is not on PATH; skipping the slicing test");
+        return;
+    }
+    let d = designed(vec![
+        flat("A", "base", "PLA", vec![rect(0.0, 0.0, 30.0, 20.0)], 4.0),
+        flat("B", "base", "PLA", vec![ell(50.0, 0.0, 30.0, 30.0, 8.0)], 3.0),
+        flat("C", "base", "PLA", vec![square_ring(100.0, 0.0, 25.0, 6.0)], 2.0),
+    ]);
+    let p = PackParams::default();
+    let packed = pack(&d, &p, &NoProgress).unwrap();
+    assert_eq!(packed.sessions.len(), 1);
+    let s = &packed.sessions[0];
+    let dir = tempfile::tempdir().unwrap();
+    let mf = dir.path().join(format!("{}.3mf", s.file_stem));
+    std::fs::write(&mf, session_3mf(&d, s)).unwrap();
+    let gcode = dir.path().join("plate.gcode");
+    let e = landscaper_pack::slicer::slice(&mf, &gcode, &p).expect("slice");
+    assert!(e.print_minutes > 1.0, "{e:?}");
+    let g = e.filament_g.expect("filament [g]");
+    assert!(g > 0.5 && g < 20.0, "{e:?}");
+    // PrusaSlicer kept the objects where the file puts them: every extrusion is on the bed.
+    let (w, dd) = p.bed_size();
+    let text = std::fs::read_to_string(&gcode).unwrap();
+    let mut moves = 0;
+    for l in text.lines().filter(|l| l.starts_with("G1 ") && l.contains(" E")) {
+        for word in l.split_whitespace() {
+            let (axis, v) = word.split_at(1);
+            let Ok(v) = v.parse::<f64>() else { continue };
+            match axis {
+                "X" => assert!((0.0..=w).contains(&v), "{l}"),
+                "Y" => assert!((0.0..=dd).contains(&v), "{l}"),
+                _ => continue,
+            }
+            moves += 1;
+        }
+    }
+    assert!(moves > 100, "{moves} extrusion moves");
+    // Our estimate is within a factor of three of the slicer's (setup time aside).
+    let ours = s.filament_g;
+    assert!(ours / g > 0.33 && ours / g < 3.0, "ours {ours} g, PrusaSlicer {g} g");
+    println!(
+        "session {}: ours {:.2} g {:.1} min, PrusaSlicer {g:.2} g {:.1} min",
+        s.file_stem, ours, s.print_minutes, e.print_minutes
+    );
+}
