@@ -1,7 +1,8 @@
 //! Per-stage timings on the real data: `cargo bench --bench stages`.
 //!
 //! For each example config, runs the whole pipeline uncached a few times and
-//! reports the median seconds of every stage, then a warm (all cached) build.
+//! reports the median seconds of every stage, then a warm (all cached) build and
+//! a warm build after a fit-offset change (design and pack rerun).
 //! Where `osmium` is installed, times `osmium export` of the same OSM file as
 //! a reference for ingest. Set `LANDSCAPER_BENCH_RUNS` to change the count;
 //! `configs/juan_de_fuca.json` (6.5 M DEM samples) runs once. Segmentation is
@@ -69,6 +70,14 @@ fn main() {
         let (report, _) = build(&cfg, &warm).expect("build");
         assert!(report.stages.iter().all(|s| s.cache == CacheState::Hit));
         println!("{name:<10} {:<12} {:>10.3}", "build warm", t.elapsed().as_secs_f64());
+        // Tuning the fit offset: design and pack rerun, the rest hits.
+        let mut tuned = cfg.clone();
+        tuned.fit_offset_mm += 0.1;
+        let t = Instant::now();
+        let (report, _) = build(&tuned, &warm).expect("build");
+        let reran: Vec<&str> = report.stages.iter().filter(|s| s.cache != CacheState::Hit).map(|s| s.name).collect();
+        assert_eq!(reran, ["design", "pack"]);
+        println!("{name:<10} {:<12} {:>10.3}", "offset +0.1", t.elapsed().as_secs_f64());
         segment_per_layer(name, &cfg);
         for osm in &cfg.inputs.osm {
             let t = Instant::now();

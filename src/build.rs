@@ -201,7 +201,7 @@ fn write_sessions(
     let mut records = Vec::new();
     for s in &packed.sessions {
         let file = landscaper_pack::files::threemf_path(s);
-        write(&file, &landscaper_pack::session_3mf(d, s))?;
+        write(&file, &landscaper_pack::session_3mf(d, s, &crate::pipeline::pack_params(cfg)))?;
         keep.insert(file.trim_start_matches("sessions/").to_string());
         if cfg.output.formats.contains(&Format::Stl) {
             let stl = landscaper_pack::files::stl_path(s);

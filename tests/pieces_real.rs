@@ -1,20 +1,26 @@
-//! Every piece of the example regions, as written: closed and manifold (our
-//! checker, admesh, PrusaSlicer), no two pieces of a layer overlapping, every
-//! layer piece inside its bed with the fit offset as clearance, base pieces
-//! apart by the offset along their cuts, and the model as large as the region.
+//! Every output of the example regions and the demo, as written. Pieces:
+//! closed and manifold (our checker, admesh, PrusaSlicer), no two pieces of a
+//! layer overlapping, every layer piece inside its bed with the fit offset as
+//! clearance, base pieces apart by the offset along their cuts, the model as
+//! large as the region. Print sessions: see [`check_sessions`].
 
 mod common;
 
-use std::path::PathBuf;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
-use common::{external_checks, landscaper as run_cli, root, shared_data, stderr};
-use geo::{Area, BooleanOps, BoundingRect};
+use common::{external_checks, landscaper as run_cli, root, shared_data, stderr, tool};
+use geo::{Area, BooleanOps, BoundingRect, Distance, Euclidean};
 use geo_types::MultiPolygon;
-use landscaper::pipeline::Pipeline;
+use landscaper::pipeline::{pack_params, Pipeline};
+use landscaper::report::Report;
 use landscaper::BuildOptions;
 use landscaper_design::seggrid::{Seg, SegGrid};
 use landscaper_design::{Designed, DesignedPiece};
+use landscaper_model::config::Bed;
 use landscaper_model::Config;
+use landscaper_pack::Packed;
 use landscaper_segment::SegmentOutput;
 
 /// 1 µm: the tolerance of every dimension.
@@ -56,7 +62,7 @@ impl Owned {
     }
 }
 
-fn check_region(config: &std::path::Path) {
+fn check_region(config: &Path, slice: bool) {
     let cfg = Config::load(config).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let opts = BuildOptions {
@@ -85,7 +91,7 @@ fn check_region(config: &std::path::Path) {
     // The stage outputs behind the files (all cache hits now).
     let store = landscaper::build::open_store(opts.cache_dir.as_deref()).unwrap();
     let mut p = Pipeline::new(&cfg);
-    let run = p.dag.run(Some(&store), &[p.ingest, p.segment, p.design], true).unwrap();
+    let run = p.dag.run(Some(&store), &[p.ingest, p.segment, p.design, p.pack], true).unwrap();
     let ing: &landscaper_ingest::Ingested = run.output(p.ingest).unwrap();
     let seg: &SegmentOutput = run.output(p.segment).unwrap();
     let d: &Designed = run.output(p.design).unwrap();
@@ -164,6 +170,135 @@ fn check_region(config: &std::path::Path) {
         }
     }
     assert!(measured > 1000, "{measured} footprint vertices measured");
+    check_sessions(&cfg, &report, &out, d, run.output(p.pack).unwrap(), slice);
+}
+
+/// The print sessions: every piece in exactly one session, no two pieces of
+/// a session overlapping or closer than the spacing (on their real
+/// footprints), every plate inside the bed and the height limit, one material
+/// per session, the assembly guide naming every piece once, and (if `slice`)
+/// PrusaSlicer slicing every session file as it is.
+fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packed: &Packed, slice: bool) {
+    let params = pack_params(cfg);
+    let dir = tempfile::tempdir().unwrap();
+    // Every printable piece is in exactly one session.
+    assert!(packed.unplaced.is_empty(), "unplaced: {:?}", packed.unplaced);
+    let mut count: BTreeMap<&str, usize> = BTreeMap::new();
+    for s in &packed.sessions {
+        for pl in &s.placements {
+            *count.entry(pl.code.as_str()).or_default() += 1;
+        }
+    }
+    for piece in &d.pieces {
+        assert_eq!(
+            count.get(piece.code.as_str()),
+            Some(&1),
+            "{} is in {:?} sessions",
+            piece.code,
+            count.get(piece.code.as_str())
+        );
+    }
+    assert_eq!(count.len(), d.pieces.len());
+    assert_eq!(report.totals.sessions, packed.sessions.len());
+    assert_eq!(report.totals.pieces, d.pieces.len());
+    assert!(report.totals.session_reduction > 0.0 && report.totals.session_reduction < 1.0);
+    assert!(
+        (report.totals.session_reduction - (1.0 - packed.sessions.len() as f64 / d.pieces.len() as f64)).abs() < 1e-9
+    );
+
+    let (w, dep) = match params.bed {
+        Bed::Rectangle([w, d]) => (w, d),
+        Bed::Circle(c) => (c, c),
+    };
+    let m = params.margin_mm;
+    let by_code: BTreeMap<&str, &landscaper_design::DesignedPiece> =
+        d.pieces.iter().map(|p| (p.code.as_str(), p)).collect();
+    for s in &packed.sessions {
+        // One material, the session's.
+        for pl in &s.placements {
+            assert_eq!(by_code[pl.code.as_str()].material, s.material, "session {} mixes materials", s.index);
+        }
+        // The placed footprints are the pieces' own (turned, moved), not boxes.
+        for pl in &s.placements {
+            let a = by_code[pl.code.as_str()].footprint.unsigned_area();
+            assert!(
+                (pl.footprint.unsigned_area() - a).abs() < 1e-6 * a.max(1.0),
+                "{}: footprint area changed",
+                pl.code
+            );
+        }
+        // No two pieces overlap, and none is closer than the spacing.
+        for i in 0..s.placements.len() {
+            for j in i + 1..s.placements.len() {
+                let (a, b) = (&s.placements[i], &s.placements[j]);
+                let (ra, rb) = (a.footprint.bounding_rect().unwrap(), b.footprint.bounding_rect().unwrap());
+                let g = params.spacing_mm;
+                if ra.max().x + g < rb.min().x
+                    || rb.max().x + g < ra.min().x
+                    || ra.max().y + g < rb.min().y
+                    || rb.max().y + g < ra.min().y
+                {
+                    continue;
+                }
+                let overlap = a.footprint.intersection(&b.footprint).unsigned_area();
+                assert!(overlap < 1e-9, "session {}: {} and {} overlap by {overlap} mm²", s.index, a.code, b.code);
+                let dist = Euclidean.distance(&a.footprint, &b.footprint);
+                assert!(dist >= g - 1e-3, "session {}: {} and {} are {dist} mm apart", s.index, a.code, b.code);
+            }
+        }
+        // The plate as written: inside the bed less its margin, and the height limit.
+        let file = out.join(landscaper_pack::files::stl_path(s));
+        let (plate, _) = landscaper_design::stl::read_stl(&std::fs::read(&file).unwrap()).unwrap();
+        for v in &plate.vertices {
+            assert!(
+                v[0] >= m - 1e-3 && v[0] <= w - m + 1e-3 && v[1] >= m - 1e-3 && v[1] <= dep - m + 1e-3,
+                "{}: {v:?}",
+                file.display()
+            );
+            assert!(v[2] >= -1e-4 && v[2] <= params.max_height_mm + 1e-4, "{}: {v:?}", file.display());
+        }
+        if let Bed::Circle(c) = params.bed {
+            for v in &plate.vertices {
+                assert!((v[0] - c / 2.0).hypot(v[1] - c / 2.0) <= c / 2.0 - m + 1e-3);
+            }
+        }
+    }
+
+    // The assembly guide names every piece exactly once.
+    let svg = std::fs::read_to_string(out.join("assembly.svg")).unwrap();
+    for piece in &d.pieces {
+        let n = svg.matches(&format!(">{}</text>", piece.code)).count();
+        assert_eq!(n, 1, "{} appears {n} times in assembly.svg", piece.code);
+    }
+    assert!(out.join("assembly.png").exists() && out.join("sessions.svg").exists());
+
+    // PrusaSlicer slices every session file as it is: the settings are in the file,
+    // and the pieces stay where the file puts them (the GUI does not rearrange on opening).
+    if slice && tool("prusa-slicer") {
+        for s in &report.sessions {
+            let gcode = dir.path().join(format!("{}.gcode", s.index));
+            let o = Command::new("prusa-slicer")
+                .args(["--export-gcode", "--dont-arrange", "--output"])
+                .arg(&gcode)
+                .arg(out.join(&s.file))
+                .env("QT_QPA_PLATFORM", "offscreen")
+                .output()
+                .unwrap();
+            assert!(o.status.success(), "{}: {}", s.file, String::from_utf8_lossy(&o.stderr));
+            let g = std::fs::read_to_string(&gcode).unwrap();
+            assert!(g.contains("; estimated printing time"), "{}: no estimate in the G-code", s.file);
+            std::fs::remove_file(&gcode).unwrap();
+        }
+    }
+    eprintln!(
+        "{}: {} pieces in {} sessions ({:.0} % fewer than one piece per session), {:.0} g, {:.1} h",
+        cfg.name(),
+        d.pieces.len(),
+        packed.sessions.len(),
+        100.0 * report.totals.session_reduction,
+        report.totals.filament_g,
+        report.totals.print_minutes / 60.0
+    );
 }
 
 #[test]
@@ -171,7 +306,7 @@ fn andorra_pieces_print_and_fit() {
     if shared_data("andorra/andorra.osm.pbf").is_none() {
         return;
     }
-    check_region(&root().join("configs/andorra.json"));
+    check_region(&root().join("configs/andorra.json"), true);
 }
 
 #[test]
@@ -179,13 +314,14 @@ fn bayreuth_pieces_print_and_fit() {
     if shared_data("bayreuth/north-bayreuth.osm.pbf").is_none() {
         return;
     }
-    check_region(&root().join("configs/bayreuth.json"));
+    check_region(&root().join("configs/bayreuth.json"), true);
 }
 
 #[test]
 fn demo_pieces_print_and_fit() {
     let dir = tempfile::tempdir().unwrap();
-    check_region(&landscaper::demo::write_inputs(dir.path()).unwrap());
+    // Slicing is left to the two regions (CI's time); everything else is checked.
+    check_region(&landscaper::demo::write_inputs(dir.path()).unwrap(), false);
 }
 
 #[test]

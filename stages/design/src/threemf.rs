@@ -104,6 +104,12 @@ pub fn model_xml(objects: &[(String, &Solid, [u8; 3], String)]) -> String {
 /// A 3MF package holding `objects` (see [`model_xml`]), deterministic bytes:
 /// fixed entry order, timestamps (1980-01-01) and permissions.
 pub fn threemf_bytes(objects: &[(String, &Solid, [u8; 3], String)]) -> Vec<u8> {
+    threemf_bytes_with(objects, &[])
+}
+
+/// [`threemf_bytes`] with `extra` entries (path in the package, contents)
+/// after the model, e.g. a slicer's settings (`Metadata/Slic3r_PE.config`).
+pub fn threemf_bytes_with(objects: &[(String, &Solid, [u8; 3], String)], extra: &[(&str, &[u8])]) -> Vec<u8> {
     let opts = SimpleFileOptions::default()
         .compression_method(CompressionMethod::Deflated)
         .compression_level(Some(6))
@@ -116,7 +122,7 @@ pub fn threemf_bytes(objects: &[(String, &Solid, [u8; 3], String)]) -> Vec<u8> {
         ("_rels/.rels", RELS.as_bytes()),
         ("3D/3dmodel.model", model.as_bytes()),
     ];
-    for (name, data) in entries {
+    for (name, data) in entries.into_iter().chain(extra.iter().copied()) {
         // Writing to memory cannot fail but for zip's own invariants.
         z.start_file(name, opts).expect("zip entry in memory");
         z.write_all(data).expect("zip write to memory");

@@ -40,7 +40,7 @@ fn write(dir: &str, d: &Designed, packed: &landscaper_pack::Packed, p: &PackPara
     std::fs::create_dir_all(dir.join("sessions")).expect("mkdir");
     let t = Instant::now();
     for s in &packed.sessions {
-        std::fs::write(dir.join(landscaper_pack::files::threemf_path(s)), landscaper_pack::session_3mf(d, s))
+        std::fs::write(dir.join(landscaper_pack::files::threemf_path(s)), landscaper_pack::session_3mf(d, s, p))
             .expect("write");
         std::fs::write(dir.join(landscaper_pack::files::stl_path(s)), landscaper_pack::session_stl(d, s))
             .expect("write");

@@ -18,7 +18,7 @@
 //! extruded = walls + skins + infill + supports; filament length = extruded /
 //! the filament's cross-section; grams = extruded · density.
 //!
-//! A session's time = Σ extruded / flow + its layers (tallest piece / layer
+//! A session's time = Σ (extruded − infill) / flow + Σ infill / infill flow + its layers (tallest piece / layer
 //! height) × the layer change time + Σ over pieces of their layers × the
 //! per-piece travel and retraction time + the setup time.
 
@@ -37,6 +37,8 @@ pub struct PieceEstimate {
     pub skins_mm3: f64,
     /// Of which the supports (mm³).
     pub support_mm3: f64,
+    /// Of which the sparse infill (mm³).
+    pub infill_mm3: f64,
     /// Height as printed (mm).
     pub height_mm: f64,
 }
@@ -81,12 +83,14 @@ pub fn piece(solid: &Solid, volume_mm3: f64, area_mm2: f64, perimeter_mm: f64, p
     // Support grows sideways beyond the overhang's outline.
     let grow = if area_mm2 > 0.0 { 1.0 + perimeter_mm * p.support_expand_mm / area_mm2 } else { 1.0 };
     let support = p.support_density * under * grow;
-    let extruded = shell + p.infill * (volume - shell).max(0.0) + support;
+    let infill = p.infill * (volume - shell).max(0.0);
+    let extruded = shell + infill + support;
     PieceEstimate {
         extruded_mm3: extruded,
         walls_mm3: walls,
         skins_mm3: skins,
         support_mm3: support,
+        infill_mm3: infill,
         height_mm: z1 - z0,
     }
 }
@@ -97,7 +101,9 @@ pub fn session(pieces: &[PieceEstimate], p: &PackParams) -> (f64, f64, f64) {
     let layers = |h: f64| (h / p.layer_height_mm).ceil().max(1.0);
     let tallest = pieces.iter().map(|e| e.height_mm).fold(0.0, f64::max);
     let piece_layers: f64 = pieces.iter().map(|e| layers(e.height_mm)).sum();
-    let seconds = extruded / p.flow_mm3_s
+    let infill: f64 = pieces.iter().map(|e| e.infill_mm3).sum();
+    let seconds = (extruded - infill) / p.flow_mm3_s
+        + infill / p.infill_flow_mm3_s
         + layers(tallest) * p.layer_change_s
         + piece_layers * p.piece_layer_s
         + p.session_setup_s;
@@ -151,7 +157,7 @@ mod tests {
         let (g, m, min) = session(&[e], &p);
         assert!((g - 2.9 * 1.24).abs() < 1e-9);
         assert!((m - 2900.0 / (std::f64::consts::PI * 0.765625) / 1000.0).abs() < 1e-9);
-        let s = 2900.0 / p.flow_mm3_s + 100.0 * 2.0 + 100.0 + 300.0;
+        let s = 2000.0 / p.flow_mm3_s + 900.0 / p.infill_flow_mm3_s + 100.0 * 2.0 + 100.0 + 300.0;
         assert!((min - s / 60.0).abs() < 1e-9);
     }
 }

@@ -3,10 +3,11 @@
 
 use std::collections::HashMap;
 
-use landscaper_design::{stl::stl_bytes, threemf::threemf_bytes, Designed, DesignedPiece, Solid};
+use landscaper_design::{stl::stl_bytes, threemf::threemf_bytes_with, Designed, DesignedPiece, Solid};
 
 use crate::geom::Rot;
 use crate::types::{Placement, Session};
+use crate::PackParams;
 
 /// The file-name form of a material: lowercase, every run of characters other
 /// than ASCII letters and digits one `-`, none at the ends (`PLA blue` →
@@ -78,13 +79,47 @@ pub fn session_solids(designed: &Designed, session: &Session) -> Vec<(String, So
         .collect()
 }
 
+/// Whether a placed solid needs support: a face looking down (more than
+/// about 6° from vertical) anywhere above the bed.
+fn needs_support(s: &Solid) -> bool {
+    s.triangles.iter().any(|t| {
+        let p = t.map(|v| s.vertices[v as usize]);
+        let (u, w) = ([0, 1, 2].map(|k| p[1][k] - p[0][k]), [0, 1, 2].map(|k| p[2][k] - p[0][k]));
+        let n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        len > 0.0 && n[2] < -0.1 * len && p.iter().map(|q| q[2]).fold(f64::INFINITY, f64::min) > 0.05
+    })
+}
+
+/// The PrusaSlicer settings stored in a session's 3MF, so that it opens and
+/// slices as it is: the bed and height of the printer, the layer height and
+/// infill of the estimate, no skirt (the margin is the printer's), and
+/// support and a two-layer raft where a piece's bottom follows the terrain
+/// (it touches the bed at a point, so it needs both to stand).
+pub fn slicer_config(params: &PackParams, support: bool) -> String {
+    let bed = crate::slicer::bed_shape(&params.bed);
+    let on = |b: bool| if b { 1 } else { 0 };
+    format!(
+        "; Landscaper: settings of this print session\n; bed_shape = {bed}\n; max_print_height = {}\n\
+         ; layer_height = {}\n; fill_density = {}%\n; skirts = 0\n; support_material = {}\n\
+         ; support_material_auto = 1\n; raft_layers = {}\n",
+        params.max_height_mm,
+        params.layer_height_mm,
+        (params.infill * 100.0).round(),
+        on(support),
+        if support { 2 } else { 0 }
+    )
+}
+
 /// The session's plate as a 3MF: one object per piece, named by its code,
-/// with the session's material and colour.
-pub fn session_3mf(designed: &Designed, session: &Session) -> Vec<u8> {
+/// with the session's material and colour, and the slicer settings
+/// ([`slicer_config`]) in `Metadata/Slic3r_PE.config`.
+pub fn session_3mf(designed: &Designed, session: &Session, params: &PackParams) -> Vec<u8> {
     let solids = session_solids(designed, session);
     let objects: Vec<(String, &Solid, [u8; 3], String)> =
         solids.iter().map(|(code, s)| (code.clone(), s, session.color, session.material.clone())).collect();
-    threemf_bytes(&objects)
+    let config = slicer_config(params, solids.iter().any(|(_, s)| needs_support(s)));
+    threemf_bytes_with(&objects, &[("Metadata/Slic3r_PE.config", config.as_bytes())])
 }
 
 /// The session's plate as one binary STL (every piece a shell of it).

@@ -47,6 +47,10 @@ pub struct PackParams {
     /// Average volumetric flow while printing (mm³/s): what the extruder
     /// delivers on average, slow perimeters, travel and acceleration included.
     pub flow_mm3_s: f64,
+    /// Average volumetric flow of sparse infill (mm³/s): long straight moves,
+    /// printed much faster than walls (fitted, with `flow_mm3_s`, to
+    /// PrusaSlicer on a tall Andorra and a flat Bayreuth base plate).
+    pub infill_flow_mm3_s: f64,
     /// Time of one layer change of the whole plate (s).
     pub layer_change_s: f64,
     /// Travel and retraction overhead per piece and layer (s).
@@ -84,6 +88,7 @@ impl Default for PackParams {
             support_density: 0.15,
             support_expand_mm: 5.0,
             flow_mm3_s: 2.5,
+            infill_flow_mm3_s: 4.5,
             layer_change_s: 2.0,
             piece_layer_s: 1.0,
             session_setup_s: 300.0,
@@ -127,6 +132,7 @@ impl PackParams {
             ("layer_height_mm", self.layer_height_mm),
             ("perimeter_width_mm", self.perimeter_width_mm),
             ("flow_mm3_s", self.flow_mm3_s),
+            ("infill_flow_mm3_s", self.infill_flow_mm3_s),
             ("density_g_cm3", self.density_g_cm3),
             ("filament_diameter_mm", self.filament_diameter_mm),
         ] {

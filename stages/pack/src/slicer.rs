@@ -63,7 +63,7 @@ pub fn parse_gcode(gcode: &str) -> Option<SlicerEstimate> {
 }
 
 /// The `--bed-shape` of the bed (a circle as a 64-gon).
-fn bed_shape(bed: &Bed) -> String {
+pub(crate) fn bed_shape(bed: &Bed) -> String {
     match bed {
         Bed::Rectangle([w, d]) => format!("0x0,{w}x0,{w}x{d},0x{d}"),
         Bed::Circle(dia) => (0..64)

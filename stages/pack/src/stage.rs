@@ -18,7 +18,7 @@ use crate::{PackError, PackParams};
 const ORDERS: [fn(&Prepared) -> f64; 3] = [|p| p.area, |p| p.box_area, |p| p.length];
 
 /// Format version of [`Packed`]; bump when the output changes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// Runs the pack stage: every piece of `designed` that passed the mesh check,
 /// fits the height limit and the printable area goes into exactly one

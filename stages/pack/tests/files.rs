@@ -51,7 +51,7 @@ fn threemf_has_one_object_per_piece_inside_the_bed() {
     let (d, packed, p) = sample();
     let (w, dd) = p.bed_size();
     for s in &packed.sessions {
-        let objects = read_3mf(&session_3mf(&d, s));
+        let objects = read_3mf(&session_3mf(&d, s, &p));
         let names: Vec<&str> = objects.iter().map(|o| o.0.as_str()).collect();
         let codes: Vec<&str> = s.placements.iter().map(|p| p.code.as_str()).collect();
         assert_eq!(names, codes);
@@ -152,7 +152,7 @@ fn prusa_slicer_slices_a_session() {
     let s = &packed.sessions[0];
     let dir = tempfile::tempdir().unwrap();
     let mf = dir.path().join(format!("{}.3mf", s.file_stem));
-    std::fs::write(&mf, session_3mf(&d, s)).unwrap();
+    std::fs::write(&mf, session_3mf(&d, s, &p)).unwrap();
     let gcode = dir.path().join("plate.gcode");
     let e = landscaper_pack::slicer::slice(&mf, &gcode, &p).expect("slice");
     assert!(e.print_minutes > 1.0, "{e:?}");

@@ -268,7 +268,7 @@ fn deterministic_bytes_whatever_the_threads() {
     let b = pool.install(|| run(&d, &p));
     assert_eq!(a, b);
     for (x, y) in a.sessions.iter().zip(&b.sessions) {
-        assert_eq!(landscaper_pack::session_3mf(&d, x), landscaper_pack::session_3mf(&d, y));
+        assert_eq!(landscaper_pack::session_3mf(&d, x, &p), landscaper_pack::session_3mf(&d, y, &p));
         assert_eq!(landscaper_pack::session_stl(&d, x), landscaper_pack::session_stl(&d, y));
     }
     assert_eq!(landscaper_pack::sessions_svg(&a, &p), landscaper_pack::sessions_svg(&b, &p));
