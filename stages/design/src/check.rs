@@ -110,15 +110,7 @@ pub fn check(s: &Solid) -> MeshReport {
         if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || area.is_nan() || area < DEGENERATE_AREA_MM2 {
             r.degenerate_triangles += 1;
         }
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            let e = edges.entry((a.min(b), a.max(b))).or_insert((0, 0));
-            if a < b {
-                e.0 += 1;
-            } else {
-                e.1 += 1;
-            }
-        }
+        count_edges(t, &mut edges);
     }
     for &(f, b) in edges.values() {
         match f + b {
@@ -156,6 +148,20 @@ pub fn check(s: &Solid) -> MeshReport {
     r
 }
 
+/// Counts the edges of `t` in `edges`: undirected edge (low, high) -> (uses
+/// low -> high, uses high -> low).
+fn count_edges(t: &[u32; 3], edges: &mut HashMap<(u32, u32), (u32, u32)>) {
+    for k in 0..3 {
+        let (a, b) = (t[k], t[(k + 1) % 3]);
+        let e = edges.entry((a.min(b), a.max(b))).or_insert((0, 0));
+        if a < b {
+            e.0 += 1;
+        } else {
+            e.1 += 1;
+        }
+    }
+}
+
 fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
@@ -174,15 +180,7 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 pub fn bad_edges(s: &Solid) -> Vec<([f64; 3], [f64; 3], u32)> {
     let mut edges: HashMap<(u32, u32), (u32, u32)> = HashMap::with_capacity(s.triangles.len() * 2);
     for t in &s.triangles {
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            let e = edges.entry((a.min(b), a.max(b))).or_insert((0, 0));
-            if a < b {
-                e.0 += 1;
-            } else {
-                e.1 += 1;
-            }
-        }
+        count_edges(t, &mut edges);
     }
     let mut out: Vec<([f64; 3], [f64; 3], u32)> = edges
         .iter()

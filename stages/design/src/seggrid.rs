@@ -26,29 +26,9 @@ impl SegGrid {
         let cell = ext / cells_per_side as f64 * 1.000_001;
         let nx = (((hi[0] - lo[0]) / cell) as usize + 1).min(1024);
         let ny = (((hi[1] - lo[1]) / cell) as usize + 1).min(1024);
-        let mut g = SegGrid { segs, origin: lo, cell, nx, ny, start: vec![0; nx * ny + 1], items: Vec::new() };
-        // Counting sort of (cell, segment) pairs.
-        let mut counts = vec![0usize; nx * ny];
-        for i in 0..g.segs.len() {
-            let b = bbox(&g.segs[i]);
-            g.cells(b, |c| counts[c] += 1);
-        }
-        let mut acc = 0;
-        for (c, n) in counts.iter().enumerate() {
-            g.start[c] = acc;
-            acc += n;
-        }
-        g.start[nx * ny] = acc;
-        let mut fill = g.start.clone();
-        let mut items = vec![0u32; acc];
-        for i in 0..g.segs.len() {
-            let b = bbox(&g.segs[i]);
-            g.cells(b, |c| {
-                items[fill[c]] = i as u32;
-                fill[c] += 1;
-            });
-        }
-        g.items = items;
+        let mut g = SegGrid { segs, origin: lo, cell, nx, ny, start: Vec::new(), items: Vec::new() };
+        let (start, items) = bucket(nx * ny, g.segs.len(), |i, f| g.cells(bbox(&g.segs[i]), f));
+        (g.start, g.items) = (start, items);
         g
     }
 
@@ -83,6 +63,36 @@ impl SegGrid {
         self.query([[p[0] - r, p[1] - r], [p[0] + r, p[1] + r]], scratch);
         scratch.iter().map(|&i| point_segment_distance(p, &self.segs[i as usize])).filter(|&d| d <= r).reduce(f64::min)
     }
+}
+
+/// A counting sort of `n` items into `ncells` cells: `cells_of(i, f)` calls
+/// `f` with every cell item `i` covers. Returns `start` (item ranges per cell,
+/// `ncells + 1` long) and the items, each cell's in increasing order.
+pub(crate) fn bucket(
+    ncells: usize,
+    n: usize,
+    cells_of: impl Fn(usize, &mut dyn FnMut(usize)),
+) -> (Vec<usize>, Vec<u32>) {
+    let mut counts = vec![0usize; ncells];
+    for i in 0..n {
+        cells_of(i, &mut |c| counts[c] += 1);
+    }
+    let mut start = vec![0; ncells + 1];
+    let mut acc = 0;
+    for (c, k) in counts.iter().enumerate() {
+        start[c] = acc;
+        acc += k;
+    }
+    start[ncells] = acc;
+    let mut fill = start.clone();
+    let mut items = vec![0u32; acc];
+    for i in 0..n {
+        cells_of(i, &mut |c| {
+            items[fill[c]] = i as u32;
+            fill[c] += 1;
+        });
+    }
+    (start, items)
 }
 
 /// The bounding box `[min, max]` of a segment.

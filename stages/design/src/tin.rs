@@ -35,27 +35,9 @@ impl TinSurface {
         let cell = (2.0 * area / triangles.len().max(1) as f64).sqrt().max((hi[0] - lo[0]).max(hi[1] - lo[1]) / 4096.0);
         let nx = ((hi[0] - lo[0]) / cell) as usize + 1;
         let ny = ((hi[1] - lo[1]) / cell) as usize + 1;
-        let mut s =
-            TinSurface { vertices, triangles, origin: lo, cell, nx, ny, start: vec![0; nx * ny + 1], items: vec![] };
-        let mut counts = vec![0usize; nx * ny];
-        for t in 0..s.triangles.len() {
-            s.cells(s.tri_bbox(t), |c| counts[c] += 1);
-        }
-        let mut acc = 0;
-        for (c, n) in counts.iter().enumerate() {
-            s.start[c] = acc;
-            acc += n;
-        }
-        s.start[nx * ny] = acc;
-        let mut fill = s.start.clone();
-        let mut items = vec![0u32; acc];
-        for t in 0..s.triangles.len() {
-            s.cells(s.tri_bbox(t), |c| {
-                items[fill[c]] = t as u32;
-                fill[c] += 1;
-            });
-        }
-        s.items = items;
+        let mut s = TinSurface { vertices, triangles, origin: lo, cell, nx, ny, start: vec![], items: vec![] };
+        let (start, items) = crate::seggrid::bucket(nx * ny, s.triangles.len(), |t, f| s.cells(s.tri_bbox(t), f));
+        (s.start, s.items) = (start, items);
         s
     }
 
