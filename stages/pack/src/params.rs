@@ -69,8 +69,9 @@ impl Default for PackParams {
     /// 3 mm spacing, rotations every 15°, a 0.5 mm raster, and PLA at 0.2 mm
     /// layers, 15 % infill, two 0.45 mm perimeters, 4 top and 3 bottom layers.
     /// The support and time constants are fitted to PrusaSlicer 2.5's own
-    /// estimates (its default print settings) on the Bayreuth model's
-    /// sessions: filament within about ±20 %, time within about ±25 %.
+    /// estimates of the session files (which carry these settings): on the
+    /// first Andorra and Bayreuth plates, filament within 20 % and time within
+    /// 25 % (32.1 h against 28.3 h, 10.5 h against 13.8 h).
     fn default() -> Self {
         PackParams {
             bed: Bed::Rectangle([200.0, 250.0]),
