@@ -69,32 +69,10 @@ pub fn outer_points(mp: &MultiPolygon<f64>) -> Vec<Pt> {
     mp.0.iter().flat_map(|p| p.exterior().0.iter().map(|c| [c.x, c.y])).collect()
 }
 
-/// The convex hull, counter-clockwise, without collinear points (Andrew's
-/// monotone chain).
-pub fn hull(mut p: Vec<Pt>) -> Vec<Pt> {
-    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let cross = |o: Pt, a: Pt, b: Pt| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-    let mut h: Vec<Pt> = Vec::with_capacity(2 * p.len());
-    for pass in 0..2 {
-        let start = h.len();
-        let push = |q: Pt, h: &mut Vec<Pt>| {
-            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
-                h.pop();
-            }
-            h.push(q);
-        };
-        if pass == 0 {
-            p.iter().for_each(|&q| push(q, &mut h));
-        } else {
-            p.iter().rev().for_each(|&q| push(q, &mut h));
-        }
-        h.pop();
-    }
-    h
+/// The convex hull, counter-clockwise, without collinear points (the
+/// segment stage's, which fits pieces to the bed the same way).
+pub fn hull(p: Vec<Pt>) -> Vec<Pt> {
+    landscaper_segment::fit::hull(p)
 }
 
 /// The angles (degrees, in [0, 90)) that lay each hull edge along the x axis.
@@ -130,50 +108,10 @@ pub fn min_area_rect_angle(hull: &[Pt]) -> f64 {
     best.1
 }
 
-/// The minimum enclosing circle `(centre, radius)` of points (Welzl's
-/// algorithm, iterative, in a fixed scrambled order so it is deterministic).
+/// The minimum enclosing circle `(centre, radius)` of points (the segment
+/// stage's).
 pub fn min_enclosing_circle(points: &[Pt]) -> (Pt, f64) {
-    let mut order: Vec<usize> = (0..points.len()).collect();
-    order.sort_by_key(|&i| ((i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 17, i));
-    let p: Vec<Pt> = order.iter().map(|&i| points[i]).collect();
-    if p.is_empty() {
-        return ([0.0, 0.0], 0.0);
-    }
-    let d = |a: Pt, b: Pt| (a[0] - b[0]).hypot(a[1] - b[1]);
-    let inside = |c: (Pt, f64), q: Pt| d(c.0, q) <= c.1 * (1.0 + 1e-12) + 1e-12;
-    let two = |a: Pt, b: Pt| ([(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0], d(a, b) / 2.0);
-    let three = |a: Pt, b: Pt, c: Pt| {
-        let (bx, by, cx, cy) = (b[0] - a[0], b[1] - a[1], c[0] - a[0], c[1] - a[1]);
-        let den = 2.0 * (bx * cy - by * cx);
-        if den.abs() < 1e-18 {
-            // Collinear: the circle on the farthest pair.
-            let cands = [two(a, b), two(a, c), two(b, c)];
-            return cands.into_iter().fold(cands[0], |m, x| if x.1 > m.1 { x } else { m });
-        }
-        let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
-        let ux = (cy * b2 - by * c2) / den;
-        let uy = (bx * c2 - cx * b2) / den;
-        ([a[0] + ux, a[1] + uy], ux.hypot(uy))
-    };
-    let mut c = (p[0], 0.0);
-    for i in 1..p.len() {
-        if inside(c, p[i]) {
-            continue;
-        }
-        c = (p[i], 0.0);
-        for j in 0..i {
-            if inside(c, p[j]) {
-                continue;
-            }
-            c = two(p[i], p[j]);
-            for k in 0..j {
-                if !inside(c, p[k]) {
-                    c = three(p[i], p[j], p[k]);
-                }
-            }
-        }
-    }
-    c
+    landscaper_segment::fit::enclosing_circle(points)
 }
 
 #[cfg(test)]

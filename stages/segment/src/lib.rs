@@ -21,7 +21,7 @@
 
 mod cost;
 mod cut;
-mod fit;
+pub mod fit;
 mod geom;
 mod layers;
 mod merge;
