@@ -123,10 +123,7 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
     let run = p.dag.run(store.as_ref(), &want, opts.quiet)?;
     let records: Vec<StageRecord> = run.records(&p.dag);
     let out = out_dir(cfg, opts);
-    let write = |rel: &str, bytes: &[u8]| {
-        let path = out.join(rel);
-        write_atomic(&path, bytes).map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))
-    };
+    let write = |rel: &str, bytes: &[u8]| write_out(&out, rel, bytes);
     if opts.debug_geojson {
         let (i, t, m) = (
             run.output(p.ingest).expect("asked for"),
@@ -163,6 +160,7 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
             filament_g: sm.filament_g,
             filament_m: sm.filament_m,
             print_minutes: sm.print_minutes,
+            shells: sm.shells.clone(),
         },
     };
     let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Internal(e.to_string()))?;
@@ -186,6 +184,12 @@ fn remove_stale(dir: &Path, exts: &[&str], keep: &std::collections::BTreeSet<Str
 /// Writes the print sessions (`OUT/sessions/<nn>-<material>.3mf` and `.stl`),
 /// `OUT/sessions.svg`, `OUT/assembly.svg` and `OUT/assembly.png`, and returns
 /// the sessions' report entries.
+/// Writes `bytes` to `rel` under `out` ([`write_atomic`]).
+fn write_out(out: &Path, rel: &str, bytes: &[u8]) -> Result<(), Error> {
+    let path = out.join(rel);
+    write_atomic(&path, bytes).map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))
+}
+
 fn write_sessions(
     cfg: &Config,
     out: &Path,
@@ -193,10 +197,7 @@ fn write_sessions(
     packed: &landscaper_pack::Packed,
 ) -> Result<Vec<crate::report::SessionRecord>, Error> {
     use landscaper_model::config::Format;
-    let write = |rel: &str, bytes: &[u8]| {
-        let path = out.join(rel);
-        write_atomic(&path, bytes).map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))
-    };
+    let write = |rel: &str, bytes: &[u8]| write_out(out, rel, bytes);
     let mut keep = std::collections::BTreeSet::new();
     let mut records = Vec::new();
     for s in &packed.sessions {
@@ -236,10 +237,7 @@ fn write_sessions(
 /// returns the pieces' report entries.
 fn write_pieces(cfg: &Config, out: &Path, d: &landscaper_design::Designed) -> Result<Vec<PieceRecord>, Error> {
     use landscaper_model::config::Format;
-    let write = |rel: &str, bytes: &[u8]| {
-        let path = out.join(rel);
-        write_atomic(&path, bytes).map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))
-    };
+    let write = |rel: &str, bytes: &[u8]| write_out(out, rel, bytes);
     let stl = cfg.output.formats.contains(&Format::Stl);
     let broken: std::collections::BTreeMap<&str, &str> =
         d.summary.not_manifold.iter().map(|s| (s.code.as_str(), s.reason.as_str())).collect();
@@ -257,6 +255,7 @@ fn write_pieces(cfg: &Config, out: &Path, d: &landscaper_design::Designed) -> Re
         records.push(PieceRecord {
             code: piece.code.clone(),
             layer: piece.layer.clone(),
+            kind: piece.kind,
             material: piece.material.clone(),
             file,
             size_mm: piece.size_mm,

@@ -109,6 +109,15 @@ pub fn design_params(cfg: &Config) -> DesignParams {
             max_height_mm: cfg.labels.max_height_mm,
             margin_mm: cfg.labels.margin_mm,
         }),
+        pillars: landscaper_design::PillarParams {
+            enabled: cfg.pillars.enabled,
+            min_height_mm: cfg.pillars.min_height_mm,
+            shell_mm: cfg.pillars.shell_mm,
+            spacing_mm: cfg.pillars.spacing_mm,
+            size_mm: cfg.pillars.size_mm,
+            socket_depth_mm: cfg.pillars.socket_depth_mm,
+            wall_mm: cfg.pillars.wall_mm,
+        },
     }
 }
 

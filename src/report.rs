@@ -60,6 +60,10 @@ pub struct Totals {
     pub filament_m: f64,
     /// Estimated print time (minutes), setup of each session included.
     pub print_minutes: f64,
+    /// Shells on pillars against the solid base pieces they replace
+    /// (filament and time of each piece alone), if any piece is a shell.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shells: Option<landscaper_pack::ShellSavings>,
 }
 
 /// A piece in `report.json`.
@@ -69,6 +73,9 @@ pub struct PieceRecord {
     pub code: String,
     /// The layer (class name, or `base`).
     pub layer: String,
+    /// `solid`, `shell` (a base piece printed as a thin shell) or `pillar`
+    /// (carrying a shell; printed lying down).
+    pub kind: landscaper_design::PieceKind,
     /// The material it prints in.
     pub material: String,
     /// Its STL file, relative to the output directory.
@@ -109,13 +116,34 @@ impl Report {
             }
             s.push_str(&format!("{:<12} {:<5} {:<13} {:>9.3}  {}\n", r.name, cache, &r.key[..12], r.seconds, summary));
         }
+        if let Some(sh) = &self.totals.shells {
+            s.push_str(&format!(
+                "shells on pillars: {} shells, {} pillars: {:.0} g and {:.1} h of printing, against {:.0} g and \
+                 {:.1} h for solid base pieces (saves {:.0} g, {:.1} h)\n",
+                sh.shells,
+                sh.pillars,
+                sh.shelled_g,
+                sh.shelled_minutes / 60.0,
+                sh.solid_g,
+                sh.solid_minutes / 60.0,
+                sh.solid_g - sh.shelled_g,
+                (sh.solid_minutes - sh.shelled_minutes) / 60.0
+            ));
+        }
         s
     }
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same
-/// directory, then a rename, so no reader ever sees half a file.
+/// directory, then a rename, so no reader ever sees half a file. A file that
+/// already holds exactly `bytes` is left alone (a warm rebuild rewrites
+/// nothing, and tools that watch modification times see no change).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    if std::fs::metadata(path).is_ok_and(|m| m.len() == bytes.len() as u64)
+        && std::fs::read(path).is_ok_and(|old| old == bytes)
+    {
+        return Ok(());
+    }
     let dir = path.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
     let mut tmp = tempfile::NamedTempFile::new_in(dir)?;

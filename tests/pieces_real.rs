@@ -11,13 +11,13 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::{external_checks, landscaper as run_cli, root, shared_data, stderr, tool};
-use geo::{Area, BooleanOps, BoundingRect, Distance, Euclidean};
+use geo::{Area, BooleanOps, BoundingRect, Contains, Distance, Euclidean, Intersects};
 use geo_types::MultiPolygon;
 use landscaper::pipeline::{pack_params, Pipeline};
 use landscaper::report::Report;
 use landscaper::BuildOptions;
 use landscaper_design::seggrid::{Seg, SegGrid};
-use landscaper_design::{Designed, DesignedPiece};
+use landscaper_design::{Designed, DesignedPiece, PieceKind};
 use landscaper_model::config::Bed;
 use landscaper_model::Config;
 use landscaper_pack::Packed;
@@ -62,8 +62,20 @@ impl Owned {
     }
 }
 
-fn check_region(config: &Path, slice: bool) {
-    let cfg = Config::load(config).unwrap();
+/// Which session files PrusaSlicer slices.
+#[derive(Clone, Copy, PartialEq)]
+enum Slice {
+    All,
+    /// Those with a shell on pillars in them.
+    Shells,
+    None,
+}
+
+fn check_region(config: &Path, slice: Slice) {
+    check_config(Config::load(config).unwrap(), slice)
+}
+
+fn check_config(cfg: Config, slice: Slice) {
     let dir = tempfile::tempdir().unwrap();
     let opts = BuildOptions {
         out: Some(dir.path().join("out")),
@@ -100,7 +112,7 @@ fn check_region(config: &Path, slice: bool) {
     // The base pieces together are exactly as large as the region.
     let rb = region.bounding_rect().unwrap();
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for piece in d.pieces.iter().filter(|p| p.layer == "base") {
+    for piece in d.pieces.iter().filter(|p| p.layer == "base" && p.kind != PieceKind::Pillar) {
         for v in &piece.solid.vertices {
             for k in 0..2 {
                 lo[k] = lo[k].min(v[k]);
@@ -127,7 +139,9 @@ fn check_region(config: &Path, slice: bool) {
     let mut scratch = Vec::new();
     let mut measured = 0usize;
     for (li, layer) in seg.layers.iter().enumerate() {
-        let pieces: Vec<&DesignedPiece> = d.pieces.iter().filter(|p| p.layer == layer.name).collect();
+        // (pillars stand under their shells: checked below)
+        let pieces: Vec<&DesignedPiece> =
+            d.pieces.iter().filter(|p| p.layer == layer.name && p.kind != PieceKind::Pillar).collect();
         let fps: Vec<&MultiPolygon<f64>> = pieces.iter().map(|p| &p.footprint).collect();
         let owned = Owned::new(&fps);
         // No two pieces of a layer overlap.
@@ -170,6 +184,16 @@ fn check_region(config: &Path, slice: bool) {
         }
     }
     assert!(measured > 1000, "{measured} footprint vertices measured");
+    // Every pillar stands under its shell, apart from the others.
+    let pillars: Vec<&DesignedPiece> = d.pieces.iter().filter(|p| p.kind == PieceKind::Pillar).collect();
+    for (i, pillar) in pillars.iter().enumerate() {
+        let shell = pillar.code.rsplit_once("-P").map(|(s, _)| s).unwrap();
+        let shell = d.pieces.iter().find(|p| p.code == shell && p.kind == PieceKind::Shell).unwrap();
+        assert!(shell.footprint.contains(&pillar.footprint), "{} is not under {}", pillar.code, shell.code);
+        for other in &pillars[i + 1..] {
+            assert!(!pillar.footprint.intersects(&other.footprint), "{} and {} overlap", pillar.code, other.code);
+        }
+    }
     check_sessions(&cfg, &report, &out, d, run.output(p.pack).unwrap(), slice);
 }
 
@@ -178,7 +202,7 @@ fn check_region(config: &Path, slice: bool) {
 /// footprints), every plate inside the bed and the height limit, one material
 /// per session, the assembly guide naming every piece once, and (if `slice`)
 /// PrusaSlicer slicing every session file as it is.
-fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packed: &Packed, slice: bool) {
+fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packed: &Packed, slice: Slice) {
     let params = pack_params(cfg);
     let dir = tempfile::tempdir().unwrap();
     // Every printable piece is in exactly one session.
@@ -220,7 +244,7 @@ fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packe
         }
         // The placed footprints are the pieces' own (turned, moved), not boxes.
         for pl in &s.placements {
-            let a = by_code[pl.code.as_str()].footprint.unsigned_area();
+            let a = by_code[pl.code.as_str()].printed().1.unsigned_area();
             assert!(
                 (pl.footprint.unsigned_area() - a).abs() < 1e-6 * a.max(1.0),
                 "{}: footprint area changed",
@@ -274,8 +298,13 @@ fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packe
 
     // PrusaSlicer slices every session file as it is: the settings are in the file,
     // and the pieces stay where the file puts them (the GUI does not rearrange on opening).
-    if slice && tool("prusa-slicer") {
+    if slice != Slice::None && tool("prusa-slicer") {
+        let shells: Vec<&str> =
+            d.pieces.iter().filter(|p| p.kind == PieceKind::Shell).map(|p| p.code.as_str()).collect();
         for s in &report.sessions {
+            if slice == Slice::Shells && !s.pieces.iter().any(|c| shells.contains(&c.as_str())) {
+                continue;
+            }
             let gcode = dir.path().join(format!("{}.gcode", s.index));
             let o = Command::new("prusa-slicer")
                 .args(["--export-gcode", "--dont-arrange", "--output"])
@@ -306,7 +335,17 @@ fn andorra_pieces_print_and_fit() {
     if shared_data("andorra/andorra.osm.pbf").is_none() {
         return;
     }
-    check_region(&root().join("configs/andorra.json"), true);
+    check_region(&root().join("configs/andorra.json"), Slice::All);
+}
+
+#[test]
+fn andorra_shells_on_pillars_print_and_fit() {
+    if shared_data("andorra/andorra.osm.pbf").is_none() {
+        return;
+    }
+    let mut cfg = Config::load(&root().join("configs/andorra.json")).unwrap();
+    cfg.pillars.enabled = true;
+    check_config(cfg, Slice::Shells);
 }
 
 #[test]
@@ -314,14 +353,14 @@ fn bayreuth_pieces_print_and_fit() {
     if shared_data("bayreuth/north-bayreuth.osm.pbf").is_none() {
         return;
     }
-    check_region(&root().join("configs/bayreuth.json"), true);
+    check_region(&root().join("configs/bayreuth.json"), Slice::All);
 }
 
 #[test]
 fn demo_pieces_print_and_fit() {
     let dir = tempfile::tempdir().unwrap();
     // Slicing is left to the two regions (CI's time); everything else is checked.
-    check_region(&landscaper::demo::write_inputs(dir.path()).unwrap(), false);
+    check_region(&landscaper::demo::write_inputs(dir.path()).unwrap(), Slice::None);
 }
 
 #[test]

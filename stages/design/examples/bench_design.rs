@@ -62,6 +62,7 @@ fn main() {
         bed: [200.0, 250.0],
         min_thickness_mm: 0.5,
         labels: Some(landscaper_design::engrave::LabelParams::default()),
+        pillars: landscaper_design::PillarParams::default(),
     };
     let t1 = Instant::now();
     let d = design(&t, &tri, &seg, &p, &NoProgress).unwrap();

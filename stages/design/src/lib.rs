@@ -10,6 +10,8 @@
 //!   triangulation of a footprint), [`seggrid`] (a spatial index of segments).
 //! * [`stepped`]: base solids whose top steps down into the beds of the
 //!   feature layers ([`extrude_stepped`]); [`offset`]: the fit offsets.
+//! * [`shell`]: thin shells on pillars for tall base pieces (§7.2);
+//!   [`measure`]: a solid's measures for print estimates.
 //! * [`stage`]: the stage function [`design`].
 //! * [`check`]: the project's mesh checker, run on every output piece.
 //! * [`stl`] and [`threemf`]: the output formats.
@@ -19,10 +21,12 @@ pub mod cut;
 pub mod engrave;
 pub mod font;
 pub mod footprint;
+pub mod measure;
 pub mod offset;
 mod pinch;
 pub mod planar;
 pub mod seggrid;
+pub mod shell;
 pub mod solid;
 pub mod stage;
 pub mod stepped;
@@ -32,9 +36,14 @@ pub mod tin;
 pub mod weld;
 
 pub use check::{check, MeshReport};
+pub use measure::{measure, Measures};
+pub use shell::PillarParams;
 pub use solid::{extrude, ExtrudeOptions, Flat, Offset, Solid, Surface};
-pub use stage::{design, DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, SkippedPiece, VERSION};
-pub use stepped::{extrude_stepped, Bed};
+pub use stage::{
+    design, DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, PieceKind, Replaced, SkippedPiece,
+    PILLAR_LAYER, VERSION,
+};
+pub use stepped::{extrude_base, extrude_stepped, Bed, Under};
 pub use tin::TinSurface;
 
 /// Why a solid could not be built.

@@ -88,6 +88,22 @@ impl BedIndex {
     }
 }
 
+/// What is under a base piece's top.
+#[derive(Clone, Copy)]
+pub enum Under<'a> {
+    /// A flat bottom at z = 0, with an optional code (letters, depth in mm)
+    /// cut into it.
+    Flat(Option<(&'a MultiPolygon<f64>, f64)>),
+    /// A thin shell's underside ([`crate::shell`]): `surface`, lowered by
+    /// each of `bosses` inside it.
+    Shell {
+        /// The underside (model mm).
+        surface: &'a dyn Surface,
+        /// Parts of the underside hanging lower: pillar sockets, code plates.
+        bosses: &'a [crate::shell::Boss],
+    },
+}
+
 /// Indents are merged into levels at this resolution (mm).
 const LEVEL_RES_MM: f64 = 1e-3;
 
@@ -117,12 +133,31 @@ pub fn extrude_stepped_labelled(
     min_thickness_mm: f64,
     label: Option<(&MultiPolygon<f64>, f64)>,
 ) -> Result<(Solid, bool), DesignError> {
+    extrude_base(footprint, tin, beds, min_thickness_mm, Under::Flat(label))
+}
+
+/// A base solid: `footprint` extruded from `under` up to the terrain `tin`,
+/// lowered by the indent of whichever of `beds` covers each point. Also
+/// returns whether the code of [`Under::Flat`] was cut (always true for a
+/// shell). Errors as [`extrude_stepped`], and if a boss of a shell reaches
+/// the footprint's boundary.
+pub fn extrude_base(
+    footprint: &Polygon<f64>,
+    tin: &TinSurface,
+    beds: &[Bed],
+    min_thickness_mm: f64,
+    under: Under,
+) -> Result<(Solid, bool), DesignError> {
     let rings = crate::footprint::clean(footprint)?;
     let (lo, hi) = crate::footprint::bounds(rings[0].iter().map(|p| [p[0], p[1]]));
     let mut lines = Vec::new();
     tin.breaklines(lo, hi, &mut lines);
     let cut = crate::cut::cut(&rings, &lines);
-    let fine = compact(triangulate(&cut.rings, &cut.segments)?);
+    let segments = match under {
+        Under::Flat(_) => cut.segments,
+        Under::Shell { bosses, .. } => crate::cut::split_crossings(cut.segments, &crate::shell::outlines(bosses)),
+    };
+    let fine = compact(triangulate(&cut.rings, &segments)?);
     if fine.triangles.is_empty() {
         return Err(DesignError::Triangulation("the footprint triangulation is empty".into()));
     }
@@ -161,6 +196,10 @@ pub fn extrude_stepped_labelled(
     let level = |t: usize| tri_bed[t].map_or(0, |k| bed_level[k]);
     let surface: Vec<f64> = fine.points.iter().map(|p| tin.height(p[0], p[1])).collect();
     let min = min_thickness_mm.max(1e-4);
+    let floor = |p: [f64; 2]| match under {
+        Under::Flat(_) => 0.0,
+        Under::Shell { surface, .. } => surface.height(p[0], p[1]),
+    };
 
     let mut owner: HashMap<(u32, u32), usize> = HashMap::with_capacity(fine.triangles.len() * 3);
     for (ti, t) in fine.triangles.iter().enumerate() {
@@ -188,16 +227,17 @@ pub fn extrude_stepped_labelled(
                 Some(&id) => id,
                 None => {
                     let z = surface[v as usize] - indents[l];
-                    if !z.is_finite() || z < min {
+                    let f = floor(p);
+                    if !z.is_finite() || z - f < min {
                         return Err(match tri_bed[ti] {
-                            Some(b) => DesignError::BedTooDeep {
+                            Some(b) if f == 0.0 => DesignError::BedTooDeep {
                                 layer: beds[b].layer.to_string(),
                                 x: p[0],
                                 y: p[1],
                                 floor: z,
                                 min,
                             },
-                            None => DesignError::TooThin { x: p[0], y: p[1], top: z, bottom: 0.0, min },
+                            _ => DesignError::TooThin { x: p[0], y: p[1], top: z, bottom: f, min },
                         });
                     }
                     let id = vertices.len() as u32;
@@ -212,8 +252,12 @@ pub fn extrude_stepped_labelled(
         }
         triangles.push(out);
     }
-    // The bottom: flat at z = 0, coarse if possible.
+    // The bottom: flat at z = 0, coarse if possible; or a shell's underside.
     let walls = boundary_edges(&fine.triangles);
+    let (label, bosses) = match under {
+        Under::Flat(label) => (label, None),
+        Under::Shell { surface, bosses } => (None, Some((surface, bosses))),
+    };
     let label = label.filter(|(letters, depth)| {
         // Thick enough above the pocket: the lowest top vertex near the letters.
         let Some(b) = geo::BoundingRect::bounding_rect(*letters) else { return false };
@@ -226,16 +270,20 @@ pub fn extrude_stepped_labelled(
     let engraved = label.and_then(|(letters, depth)| {
         crate::engrave::engraved_bottom(&fine, &crate::solid::boundary_loops(&walls)?, letters, depth)
     });
-    let cut_label = engraved.is_some();
+    let cut_label = engraved.is_some() || bosses.is_some();
+    let shell = match bosses {
+        Some((surface, bosses)) => Some(crate::shell::underside(&fine, &walls, &owner, surface, bosses)?),
+        None => None,
+    };
     let mut below: HashMap<u32, u32> = HashMap::new();
-    if let Some(b) = engraved {
+    if let Some(b) = engraved.or(shell) {
         let off = vertices.len() as u32;
+        for (v, local) in &b.rim {
+            below.insert(*v, local + off);
+            stacks[*v as usize].push((b.vertices[*local as usize][2], local + off));
+        }
         vertices.extend(b.vertices);
         triangles.extend(b.triangles.iter().map(|t| t.map(|v| v + off)));
-        for (v, local) in b.rim {
-            below.insert(v, local + off);
-            stacks[v as usize].push((0.0, local + off));
-        }
     } else {
         let (bottom_pts, bottom_tris, bottom_of) = coarse_cap(&fine, &walls)
             .unwrap_or_else(|| (fine.points.clone(), fine.triangles.clone(), (0..fine.points.len() as u32).collect()));

@@ -112,6 +112,28 @@ impl TinSurface {
         best
     }
 
+    /// The lowest height over `poly`: at a vertex of its boundary or a TIN
+    /// vertex inside it (the surface is linear in between).
+    pub fn lowest_in(&self, poly: &geo_types::Polygon<f64>) -> f64 {
+        use geo::{BoundingRect, Contains};
+        let mut low = f64::INFINITY;
+        for c in std::iter::once(poly.exterior()).chain(poly.interiors()).flat_map(|r| r.0.iter()) {
+            low = low.min(self.height(c.x, c.y));
+        }
+        let Some(b) = poly.bounding_rect() else { return low };
+        self.cells([[b.min().x, b.min().y], [b.max().x, b.max().y]], |c| {
+            for &t in self.cell_items(c) {
+                for v in self.triangles[t as usize] {
+                    let p = self.vertices[v as usize];
+                    if p[2] < low && poly.contains(&geo_types::Point::new(p[0], p[1])) {
+                        low = p[2];
+                    }
+                }
+            }
+        });
+        low
+    }
+
     /// The number of triangles.
     pub fn len(&self) -> usize {
         self.triangles.len()

@@ -77,6 +77,9 @@ pub struct Config {
     /// Packing pieces into print sessions, and the print estimates.
     #[serde(default)]
     pub pack: Pack,
+    /// Thin shells on pillars for tall base pieces (paper section 7.2).
+    #[serde(default)]
+    pub pillars: Pillars,
     /// Where and what to write.
     #[serde(default)]
     pub output: Output,
@@ -271,6 +274,71 @@ impl Default for Labels {
             min_height_mm: d_label_min(),
             max_height_mm: d_label_max(),
             margin_mm: d_label_margin(),
+        }
+    }
+}
+
+/// Thin shells on pillars (paper section 7.2): a tall base piece is printed
+/// as its visible surface, a thin shell, carried by square pillars that
+/// stand on the table and fit sockets under the shell. Pillars are printed
+/// lying down. Base pieces taller than the printer become shells wherever
+/// they can, even when `enabled` is false.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Pillars {
+    /// Build every base piece that is tall enough as a shell on pillars.
+    #[serde(default)]
+    pub enabled: bool,
+    /// Only where the shell's lowest point (its sockets' bottoms) is at
+    /// least this high, in mm.
+    #[serde(default = "d_pillar_min_height")]
+    pub min_height_mm: f64,
+    /// The shell's thickness under its deepest bed in mm (elsewhere thicker by that indent).
+    #[serde(default = "d_shell")]
+    pub shell_mm: f64,
+    /// The spacing of the pillars in mm; pieces with no room for three at it try half and a quarter of it.
+    #[serde(default = "d_pillar_spacing")]
+    pub spacing_mm: f64,
+    /// The smallest side of a square pillar in mm; pillars are at least a twentieth of the piece's height wide.
+    #[serde(default = "d_pillar_size")]
+    pub size_mm: f64,
+    /// How deep a pillar's head goes into its socket in mm.
+    #[serde(default = "d_socket_depth")]
+    pub socket_depth_mm: f64,
+    /// The thickness of a socket's wall in mm.
+    #[serde(default = "d_socket_wall")]
+    pub wall_mm: f64,
+}
+
+fn d_pillar_min_height() -> f64 {
+    20.0
+}
+fn d_shell() -> f64 {
+    0.5
+}
+fn d_pillar_spacing() -> f64 {
+    40.0
+}
+fn d_pillar_size() -> f64 {
+    6.0
+}
+fn d_socket_depth() -> f64 {
+    3.0
+}
+fn d_socket_wall() -> f64 {
+    1.2
+}
+
+impl Default for Pillars {
+    fn default() -> Self {
+        Pillars {
+            enabled: false,
+            min_height_mm: d_pillar_min_height(),
+            shell_mm: d_shell(),
+            spacing_mm: d_pillar_spacing(),
+            size_mm: d_pillar_size(),
+            socket_depth_mm: d_socket_depth(),
+            wall_mm: d_socket_wall(),
         }
     }
 }
@@ -509,6 +577,11 @@ impl Config {
             ("labels.max_height_mm", self.labels.max_height_mm),
             ("pack.rotation_step_deg", self.pack.rotation_step_deg),
             ("pack.layer_height_mm", self.pack.layer_height_mm),
+            ("pillars.shell_mm", self.pillars.shell_mm),
+            ("pillars.spacing_mm", self.pillars.spacing_mm),
+            ("pillars.size_mm", self.pillars.size_mm),
+            ("pillars.socket_depth_mm", self.pillars.socket_depth_mm),
+            ("pillars.wall_mm", self.pillars.wall_mm),
         ];
         for (field, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -524,6 +597,7 @@ impl Config {
             ("segmentation.min_printable_area_mm2", self.segmentation.min_printable_area_mm2),
             ("labels.margin_mm", self.labels.margin_mm),
             ("pack.spacing_mm", self.pack.spacing_mm),
+            ("pillars.min_height_mm", self.pillars.min_height_mm),
         ];
         for (field, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
@@ -547,6 +621,15 @@ impl Config {
         }
         if !(0.0..=1.0).contains(&self.pack.infill) {
             return Err(bad("pack.infill", format!("must be between 0 and 1, got {}", self.pack.infill)));
+        }
+        if self.pillars.shell_mm < self.printer.nozzle_mm {
+            return Err(bad(
+                "pillars.shell_mm",
+                format!(
+                    "{} mm is thinner than the nozzle ({} mm), the thinnest anything prints",
+                    self.pillars.shell_mm, self.printer.nozzle_mm
+                ),
+            ));
         }
         if self.labels.min_height_mm > self.labels.max_height_mm {
             return Err(bad("labels.min_height_mm", "must not exceed labels.max_height_mm".into()));

@@ -22,7 +22,7 @@
 //! height) × the layer change time + Σ over pieces of their layers × the
 //! per-piece travel and retraction time + the setup time.
 
-use landscaper_design::Solid;
+use landscaper_design::{measure, Measures, Solid};
 
 use crate::PackParams;
 
@@ -46,35 +46,16 @@ pub struct PieceEstimate {
 /// Estimates one piece of enclosed volume `volume_mm3` whose footprint has
 /// area `area_mm2` and boundary length `perimeter_mm`.
 pub fn piece(solid: &Solid, volume_mm3: f64, area_mm2: f64, perimeter_mm: f64, p: &PackParams) -> PieceEstimate {
-    let z0 = solid.vertices.iter().map(|v| v[2]).fold(f64::INFINITY, f64::min);
-    let z1 = solid.vertices.iter().map(|v| v[2]).fold(f64::NEG_INFINITY, f64::max);
-    if !z0.is_finite() {
+    from_measures(&measure(solid), volume_mm3, area_mm2, perimeter_mm, p)
+}
+
+/// [`piece`] from the solid's [`Measures`] (e.g. those of a solid base a
+/// shell replaces, which is never built into a file).
+pub fn from_measures(m: &Measures, volume_mm3: f64, area_mm2: f64, perimeter_mm: f64, p: &PackParams) -> PieceEstimate {
+    if m.height_mm == 0.0 && m.side_mm2 == 0.0 {
         return PieceEstimate::default();
     }
-    let (mut side, mut up, mut down, mut under) = (0.0, 0.0, 0.0, 0.0);
-    for t in &solid.triangles {
-        let [a, b, c] = t.map(|i| solid.vertices[i as usize]);
-        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-        let w = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-        let n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
-        let twice = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-        if twice <= 0.0 {
-            continue;
-        }
-        let area = twice / 2.0;
-        let nz = n[2] / twice;
-        side += area * (1.0 - nz * nz).max(0.0).sqrt();
-        let proj = area * nz.abs();
-        if nz > 0.0 {
-            up += proj;
-        } else {
-            down += proj;
-            let zc = (a[2] + b[2] + c[2]) / 3.0 - z0;
-            if zc > p.layer_height_mm / 2.0 {
-                under += proj * zc;
-            }
-        }
-    }
+    let (side, up, down, under) = (m.side_mm2, m.up_mm2, m.down_mm2, m.under_mm3);
     let walls = side * p.perimeters as f64 * p.perimeter_width_mm;
     let skins = (up * p.top_layers as f64 + down * p.bottom_layers as f64) * p.layer_height_mm;
     let volume = volume_mm3.max(0.0);
@@ -91,8 +72,16 @@ pub fn piece(solid: &Solid, volume_mm3: f64, area_mm2: f64, perimeter_mm: f64, p
         skins_mm3: skins,
         support_mm3: support,
         infill_mm3: infill,
-        height_mm: z1 - z0,
+        height_mm: m.height_mm,
     }
+}
+
+/// The time (s) one piece takes by itself: its extrusion and its layers'
+/// travel, without a session's layer changes and setup.
+pub fn piece_seconds(e: &PieceEstimate, p: &PackParams) -> f64 {
+    (e.extruded_mm3 - e.infill_mm3) / p.flow_mm3_s
+        + e.infill_mm3 / p.infill_flow_mm3_s
+        + (e.height_mm / p.layer_height_mm).ceil().max(1.0) * p.piece_layer_s
 }
 
 /// A session's figures: (filament g, filament m, print minutes).

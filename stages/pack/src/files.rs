@@ -75,7 +75,7 @@ pub fn session_solids(designed: &Designed, session: &Session) -> Vec<(String, So
     session
         .placements
         .iter()
-        .filter_map(|p| pieces.get(p.code.as_str()).map(|d| (p.code.clone(), place_solid(&d.solid, p))))
+        .filter_map(|p| pieces.get(p.code.as_str()).map(|d| (p.code.clone(), place_solid(d.printed().0, p))))
         .collect()
 }
 

@@ -30,7 +30,7 @@ pub use params::PackParams;
 pub use png::assembly_png;
 pub use stage::{pack, VERSION};
 pub use svg::{assembly_svg, sessions_svg};
-pub use types::{MaterialCount, PackSummary, Packed, Placement, Session, Unplaced};
+pub use types::{MaterialCount, PackSummary, Packed, Placement, Session, ShellSavings, Unplaced};
 
 /// Why the pack stage could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

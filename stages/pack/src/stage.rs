@@ -3,14 +3,14 @@
 
 use std::collections::BTreeSet;
 
-use landscaper_design::Designed;
+use landscaper_design::{Designed, PieceKind};
 use landscaper_model::ProgressSink;
 use rayon::prelude::*;
 
 use crate::estimate::{self, PieceEstimate};
 use crate::files::file_stem;
 use crate::place::{pack_material, prepare, Bin, Packing, Plate, Prepared};
-use crate::types::{MaterialCount, PackSummary, Packed, Placement, Session, Unplaced};
+use crate::types::{MaterialCount, PackSummary, Packed, Placement, Session, ShellSavings, Unplaced};
 use crate::{PackError, PackParams};
 
 /// The packing orders tried per material (largest first by each key):
@@ -18,7 +18,7 @@ use crate::{PackError, PackParams};
 const ORDERS: [fn(&Prepared) -> f64; 3] = [|p| p.area, |p| p.box_area, |p| p.length];
 
 /// Format version of [`Packed`]; bump when the output changes.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// Runs the pack stage: every piece of `designed` that passed the mesh check,
 /// fits the height limit and the printable area goes into exactly one
@@ -43,22 +43,16 @@ pub fn pack(designed: &Designed, params: &PackParams, progress: &dyn ProgressSin
             if let Some(s) = designed.summary.not_manifold.iter().find(|s| s.code == p.code) {
                 return Err(format!("failed the mesh check: {}", s.reason));
             }
-            let perimeter: f64 = p
-                .footprint
-                .0
-                .iter()
-                .flat_map(|q| std::iter::once(q.exterior()).chain(q.interiors()))
-                .map(|r| geo::Length::length(&geo::Euclidean, r))
-                .sum();
-            let est =
-                estimate::piece(&p.solid, p.volume_mm3, geo::Area::unsigned_area(&p.footprint), perimeter, params);
+            let (solid, footprint) = p.printed();
+            let (area, perimeter) = area_perimeter(footprint);
+            let est = estimate::piece(solid, p.volume_mm3, area, perimeter, params);
             if est.height_mm > params.max_height_mm + 1e-9 {
                 return Err(format!(
                     "{:.1} mm tall; the printer prints at most {:.1} mm",
                     est.height_mm, params.max_height_mm
                 ));
             }
-            prepare(i, &p.footprint, &plate, params.rotation_step_deg).map(|pr| (pr, est))
+            prepare(i, footprint, &plate, params.rotation_step_deg).map(|pr| (pr, est))
         })
         .collect();
     let mut unplaced = Vec::new();
@@ -79,7 +73,7 @@ pub fn pack(designed: &Designed, params: &PackParams, progress: &dyn ProgressSin
             materials.push(&p.material);
         }
     }
-    let footprints: Vec<_> = pieces.iter().map(|p| &p.footprint).collect();
+    let footprints: Vec<_> = pieces.iter().map(|p| p.printed().1).collect();
     let mut sessions = Vec::new();
     let mut per_material = Vec::new();
     for m in materials {
@@ -133,7 +127,7 @@ pub fn pack(designed: &Designed, params: &PackParams, progress: &dyn ProgressSin
             for pl in bin.placed {
                 let d = &pieces[pl.idx];
                 let est = ready[pl.idx].as_ref().map(|r| r.1).unwrap_or_default();
-                let z0 = d.solid.vertices.iter().map(|v| v[2]).fold(f64::INFINITY, f64::min);
+                let z0 = d.printed().0.vertices.iter().map(|v| v[2]).fold(f64::INFINITY, f64::min);
                 area += geo::Area::unsigned_area(&pl.footprint);
                 volume += d.volume_mm3;
                 ests.push(est);
@@ -181,6 +175,46 @@ pub fn pack(designed: &Designed, params: &PackParams, progress: &dyn ProgressSin
         filament_m: sessions.iter().map(|s| s.filament_m).sum(),
         print_minutes: sessions.iter().map(|s| s.print_minutes).sum(),
         per_material,
+        shells: shell_savings(designed, params),
     };
     Ok(Packed { sessions, unplaced, summary })
+}
+
+/// The footprint's area and boundary length (mm², mm).
+fn area_perimeter(mp: &geo_types::MultiPolygon<f64>) -> (f64, f64) {
+    let perimeter =
+        mp.0.iter()
+            .flat_map(|q| std::iter::once(q.exterior()).chain(q.interiors()))
+            .map(|r| geo::Length::length(&geo::Euclidean, r))
+            .sum();
+    (geo::Area::unsigned_area(mp), perimeter)
+}
+
+/// The estimates of the shells and their pillars against the solid pieces
+/// they replace; `None` if there are no shells.
+fn shell_savings(designed: &Designed, params: &PackParams) -> Option<ShellSavings> {
+    let mut s = ShellSavings::default();
+    let grams = |e: &PieceEstimate| e.extruded_mm3 / 1000.0 * params.density_g_cm3;
+    let est = |d: &landscaper_design::DesignedPiece| {
+        let (solid, footprint) = d.printed();
+        let (a, l) = area_perimeter(footprint);
+        estimate::piece(solid, d.volume_mm3, a, l, params)
+    };
+    for d in &designed.pieces {
+        match (d.kind, d.replaces) {
+            (PieceKind::Shell, Some(r)) => {
+                s.shells += 1;
+                let (a, l) = area_perimeter(&d.footprint);
+                let solid = estimate::from_measures(&r.measures, r.volume_mm3, a, l, params);
+                s.solid_g += grams(&solid);
+                s.solid_minutes += estimate::piece_seconds(&solid, params) / 60.0;
+            }
+            (PieceKind::Pillar, _) => s.pillars += 1,
+            _ => continue,
+        }
+        let e = est(d);
+        s.shelled_g += grams(&e);
+        s.shelled_minutes += estimate::piece_seconds(&e, params) / 60.0;
+    }
+    (s.shells > 0).then_some(s)
 }

@@ -184,9 +184,9 @@ pub fn sessions_svg(packed: &Packed, params: &PackParams) -> String {
     o
 }
 
-/// The layers of `designed` in the order to place them: the base (the first
-/// piece's layer, the base being first in the design output) first, then
-/// the others in order of first appearance.
+/// The layers of `designed` in the order to place them: the pillars (if
+/// any base piece is a shell), the base, then the others in order of first
+/// appearance.
 pub fn layer_order(designed: &Designed) -> Vec<String> {
     let mut order: Vec<String> = Vec::new();
     for p in &designed.pieces {
@@ -194,9 +194,11 @@ pub fn layer_order(designed: &Designed) -> Vec<String> {
             order.push(p.layer.clone());
         }
     }
-    if let Some(i) = order.iter().position(|l| l == "base") {
-        let b = order.remove(i);
-        order.insert(0, b);
+    for first in ["base", landscaper_design::PILLAR_LAYER] {
+        if let Some(i) = order.iter().position(|l| l == first) {
+            let b = order.remove(i);
+            order.insert(0, b);
+        }
     }
     order
 }

@@ -91,6 +91,27 @@ pub struct PackSummary {
     pub print_minutes: f64,
     /// Per material, in order of first appearance in the design output.
     pub per_material: Vec<MaterialCount>,
+    /// What the shells on pillars save against solid base pieces, if any
+    /// piece is one.
+    pub shells: Option<ShellSavings>,
+}
+
+/// Shells on pillars against the solid base pieces they replace, estimated
+/// alike (each piece by itself: no session setup or layer changes).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ShellSavings {
+    /// Base pieces built as shells.
+    pub shells: usize,
+    /// Pillars under them.
+    pub pillars: usize,
+    /// Filament (g) and print time (minutes) of the solid pieces.
+    pub solid_g: f64,
+    /// See `solid_g`.
+    pub solid_minutes: f64,
+    /// Filament (g) and print time (minutes) of the shells and pillars.
+    pub shelled_g: f64,
+    /// See `shelled_g`.
+    pub shelled_minutes: f64,
 }
 
 /// The output of the pack stage.

@@ -48,7 +48,24 @@ pub fn params(offset: f64) -> DesignParams {
         bed: [60.0, 60.0],
         min_thickness_mm: 0.5,
         labels: Some(landscaper_design::engrave::LabelParams::default()),
+        pillars: landscaper_design::PillarParams::default(),
     }
+}
+
+/// [`world`] raised 40 mm: tall enough for shells on pillars.
+pub fn tall_world() -> (Terrain, Triangulated, SegmentOutput) {
+    let g = grid(30, 30, 4.0, [-8.0, -8.0], |x, y| bumpy(x, y, 0.05) + 40.0);
+    let forest = poly(
+        &[[5.0, 55.0], [100.0, 55.0], [100.0, 95.0], [5.0, 95.0]],
+        &[&[[30.0, 65.0], [30.0, 80.0], [45.0, 80.0], [45.0, 65.0]]],
+    );
+    let t = terrain(
+        rect(0.0, 0.0, 100.0, 100.0),
+        g,
+        &["water", "buildings", "forest"],
+        vec![(0, mp(rect(20.0, 20.0, 45.0, 45.0))), (1, mp(rect(45.0, 20.0, 55.0, 30.0))), (2, mp(forest))],
+    );
+    stages(t, Bed::Rectangle([60.0, 60.0]))
 }
 
 /// Two beds of the same indent (buildings, forest) touching at one corner,

@@ -88,6 +88,9 @@ pub fn piece(
         footprint: MultiPolygon(polys),
         pinch_shrink_mm: 0.0,
         label_mm: None,
+        kind: landscaper_design::PieceKind::Solid,
+        replaces: None,
+        lying: None,
     }
 }
 

@@ -1,0 +1,348 @@
+//! Thin shells on pillars (paper §7.2): where the base is tall, its visible
+//! top is printed as a shell a fraction of a millimetre thick under its
+//! deepest bed, carried by square pillars standing on the table.
+//!
+//! The shell is a base solid ([`crate::stepped::extrude_base`]) whose
+//! underside is the terrain lowered by the deepest indent plus the shell
+//! thickness. Under each pillar the underside carries a *boss*: a square
+//! ring hanging down by the socket depth, its hole the socket the pillar's
+//! head fits into with the fit offset as clearance all round. A pillar is a
+//! prism from z = 0 up to the underside itself ([`crate::extrude`]), so its
+//! head bears on the socket's ceiling wherever it stands. The code goes onto
+//! a plate hanging down from the underside with the letters cut through it.
+//!
+//! Pillars stand on a lattice of the configured spacing in model
+//! coordinates, so the pillars of neighbouring pieces line up; a piece with
+//! room for fewer than three pillars (not all in a line) tries half and a
+//! quarter of the spacing, and stays solid if that fails too.
+
+use std::collections::HashMap;
+
+use geo::{Area, BoundingRect, Contains, ConvexHull};
+use geo_types::{Coord, LineString, MultiPoint, MultiPolygon, Point, Polygon};
+use serde::{Deserialize, Serialize};
+
+use crate::engrave::{outline_segments, place, Bottom, LabelParams};
+use crate::planar::Planar;
+use crate::seggrid::Seg;
+use crate::solid::{extrude, ExtrudeOptions, Flat, Offset, Solid, Surface};
+use crate::stepped::{extrude_base, Bed, Under};
+use crate::tin::TinSurface;
+use crate::DesignError;
+
+/// How shells and pillars are built.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PillarParams {
+    /// Build tall base pieces as shells on pillars. Pieces taller than the
+    /// printer are built so wherever they can be, even when this is off.
+    pub enabled: bool,
+    /// A base piece becomes a shell only if the shell's lowest point (its
+    /// sockets' bottoms included) is at least this high (mm).
+    pub min_height_mm: f64,
+    /// The shell's thickness under its deepest bed (mm); elsewhere it is
+    /// thicker by that bed's indent.
+    pub shell_mm: f64,
+    /// The spacing of the pillar lattice (mm).
+    pub spacing_mm: f64,
+    /// The smallest side of a (square) pillar (mm). Taller pillars are wider:
+    /// a twentieth of the piece's height.
+    pub size_mm: f64,
+    /// How deep a pillar's head reaches into its socket (mm).
+    pub socket_depth_mm: f64,
+    /// The thickness of a socket's wall (mm).
+    pub wall_mm: f64,
+}
+
+impl Default for PillarParams {
+    /// Off; shells 0.5 mm thick (the paper's) on 6 mm pillars every 40 mm,
+    /// where the shell is at least 20 mm up; 3 mm deep sockets with 1.2 mm
+    /// walls (three 0.4 mm lines).
+    fn default() -> Self {
+        PillarParams {
+            enabled: false,
+            min_height_mm: 20.0,
+            shell_mm: 0.5,
+            spacing_mm: 40.0,
+            size_mm: 6.0,
+            socket_depth_mm: 3.0,
+            wall_mm: 1.2,
+        }
+    }
+}
+
+/// A part of a shell's underside lowered by `depth_mm`: `area` less `minus`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Boss {
+    /// Where the underside is lowered (model mm).
+    pub area: MultiPolygon<f64>,
+    /// Holes in it (a socket, the letters of a code).
+    pub minus: MultiPolygon<f64>,
+    /// How far it hangs below the underside (mm).
+    pub depth_mm: f64,
+}
+
+/// The outline segments of every boss (constraints of the triangulation).
+pub(crate) fn outlines(bosses: &[Boss]) -> Vec<Seg> {
+    bosses.iter().flat_map(|b| outline_segments(&b.area).into_iter().chain(outline_segments(&b.minus))).collect()
+}
+
+/// A shell's underside over the triangulation `fine` (boundary edges
+/// `walls`, directed edge → triangle `owner`): `surface` lowered by the
+/// boss each triangle's centroid lies in, with vertical walls where two
+/// triangles of different bosses meet. Each vertex has one copy per boss
+/// around it; bosses never touch each other or the boundary, so at most two
+/// meet at a vertex and every vertical edge has exactly two walls.
+pub(crate) fn underside(
+    fine: &Planar,
+    walls: &[(u32, u32)],
+    owner: &HashMap<(u32, u32), usize>,
+    surface: &dyn Surface,
+    bosses: &[Boss],
+) -> Result<Bottom, DesignError> {
+    let boxes: Vec<_> = bosses.iter().map(|b| b.area.bounding_rect()).collect();
+    let region: Vec<usize> = fine
+        .triangles
+        .iter()
+        .map(|t| {
+            let p = t.map(|v| fine.points[v as usize]);
+            let c = Point::new((p[0][0] + p[1][0] + p[2][0]) / 3.0, (p[0][1] + p[1][1] + p[2][1]) / 3.0);
+            bosses
+                .iter()
+                .zip(&boxes)
+                .position(|(b, r)| r.is_some_and(|r| r.contains(&c)) && b.area.contains(&c) && !b.minus.contains(&c))
+                .map_or(0, |k| k + 1)
+        })
+        .collect();
+    if walls.iter().any(|e| region[owner[e]] != 0) {
+        return Err(DesignError::BadParams("a pillar socket or code plate reaches the piece's edge".into()));
+    }
+    let depth = |r: usize| if r == 0 { 0.0 } else { bosses[r - 1].depth_mm };
+    let mut vertices: Vec<[f64; 3]> = Vec::new();
+    let mut copy: HashMap<(u32, usize), u32> = HashMap::new();
+    let mut at = |v: u32, r: usize, vertices: &mut Vec<[f64; 3]>| {
+        *copy.entry((v, r)).or_insert_with(|| {
+            let p = fine.points[v as usize];
+            vertices.push([p[0], p[1], surface.height(p[0], p[1]) - depth(r)]);
+            vertices.len() as u32 - 1
+        })
+    };
+    let mut triangles = Vec::with_capacity(fine.triangles.len() + 64);
+    for (ti, t) in fine.triangles.iter().enumerate() {
+        let r = region[ti];
+        let c = t.map(|v| at(v, r, &mut vertices));
+        triangles.push([c[0], c[2], c[1]]);
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let Some(&t2) = owner.get(&(b, a)) else { continue };
+            let r2 = region[t2];
+            if r2 != r && a < b {
+                // Between a -> b (this triangle on its left) and the other side.
+                let (a1, b1) = (at(a, r, &mut vertices), at(b, r, &mut vertices));
+                let (a2, b2) = (at(a, r2, &mut vertices), at(b, r2, &mut vertices));
+                triangles.push([a1, b1, b2]);
+                triangles.push([a1, b2, a2]);
+            }
+        }
+    }
+    let mut rim: Vec<(u32, u32)> = walls.iter().map(|&(a, _)| (a, at(a, 0, &mut vertices))).collect();
+    rim.sort_unstable();
+    rim.dedup();
+    Ok(Bottom { vertices, triangles, rim })
+}
+
+/// An axis-aligned square of half-side `h` about `c`, counter-clockwise.
+fn square(c: [f64; 2], h: f64) -> Polygon<f64> {
+    let s = crate::footprint::snap2;
+    let pts = [[-h, -h], [h, -h], [h, h], [-h, h], [-h, -h]].map(|d| {
+        let p = s([c[0] + d[0], c[1] + d[1]]);
+        Coord { x: p[0], y: p[1] }
+    });
+    Polygon::new(LineString::from(pts.to_vec()), vec![])
+}
+
+/// Clearance (mm) between a boss and the piece's edge or the code's box.
+const MARGIN_MM: f64 = 1.0;
+
+/// Pillar centres inside `poly` whose bosses (half-side `half`) fit with a
+/// margin: the lattice of `spacing`, or of half or a quarter of it if that
+/// leaves fewer than three pillars not in a line. Empty if none does.
+pub(crate) fn layout(poly: &Polygon<f64>, half: f64, spacing: f64) -> Vec<[f64; 2]> {
+    let Some(b) = poly.bounding_rect() else { return Vec::new() };
+    for s in [spacing, spacing / 2.0, spacing / 4.0] {
+        // Bosses keep a margin between each other too.
+        if s < 2.0 * half + MARGIN_MM {
+            break;
+        }
+        let mut out = Vec::new();
+        let (i0, i1) = ((b.min().x / s - 0.5).floor() as i64, (b.max().x / s - 0.5).ceil() as i64);
+        let (j0, j1) = ((b.min().y / s - 0.5).floor() as i64, (b.max().y / s - 0.5).ceil() as i64);
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                let c = [(i as f64 + 0.5) * s, (j as f64 + 0.5) * s];
+                let room = square(c, half + MARGIN_MM);
+                if poly.contains(&room) {
+                    out.push(c);
+                }
+            }
+        }
+        let spread = MultiPoint::from(out.iter().map(|c| Point::new(c[0], c[1])).collect::<Vec<_>>())
+            .convex_hull()
+            .unsigned_area();
+        if out.len() >= 3 && spread >= s * s / 4.0 {
+            return out;
+        }
+    }
+    Vec::new()
+}
+
+/// What a shell is built from, besides its footprint.
+pub(crate) struct ShellJob<'a> {
+    /// The terrain.
+    pub tin: &'a TinSurface,
+    /// The beds of the feature layers.
+    pub beds: &'a [Bed<'a>],
+    /// The thinnest anything may be (mm).
+    pub min_thickness_mm: f64,
+    /// The deepest indent of any layer (mm).
+    pub max_indent_mm: f64,
+    /// The clearance between a pillar and its socket (mm).
+    pub fit_offset_mm: f64,
+    /// The shell and pillar parameters.
+    pub params: &'a PillarParams,
+    /// The printer's height (mm).
+    pub max_height_mm: f64,
+    /// The longest a pillar may be (mm): it is printed lying down.
+    pub max_length_mm: f64,
+    /// The shell's lowest point must be at least this high (mm).
+    pub floor_mm: f64,
+    /// The pillars' side (mm).
+    pub side_mm: f64,
+}
+
+/// One shell island and its pillars (footprint, solid), in lattice order.
+pub(crate) struct Shelled {
+    /// The shell.
+    pub shell: Solid,
+    /// The pillars.
+    pub pillars: Vec<(Polygon<f64>, Solid)>,
+}
+
+/// The code plate under `letters`: their convex hull grown by `grow` mm.
+fn plate(letters: &MultiPolygon<f64>, grow: f64) -> Polygon<f64> {
+    let pts: Vec<Point<f64>> = letters
+        .0
+        .iter()
+        .flat_map(|p| p.exterior().0.iter())
+        .flat_map(|c| {
+            [[-grow, -grow], [grow, -grow], [grow, grow], [-grow, grow]].map(|d| Point::new(c.x + d[0], c.y + d[1]))
+        })
+        .collect();
+    let hull = MultiPoint::from(pts).convex_hull();
+    let ring: Vec<Coord<f64>> = hull
+        .exterior()
+        .0
+        .iter()
+        .map(|c| {
+            let p = crate::footprint::snap2([c.x, c.y]);
+            Coord { x: p[0], y: p[1] }
+        })
+        .collect();
+    Polygon::new(LineString::from(ring), vec![])
+}
+
+/// Builds `poly` as a shell on pillars, with the code `label` on a plate
+/// under it where it fits between the sockets. `Err((too low, why))` says
+/// why it cannot be (the caller then keeps the solid piece); too low: the
+/// shell would come closer to the table than `job.floor_mm`. Also returns
+/// the letter height of the code if it is on the plate.
+pub(crate) fn build(
+    poly: &Polygon<f64>,
+    job: &ShellJob,
+    label: Option<(&str, &LabelParams)>,
+) -> Result<(Shelled, Option<f64>), (bool, String)> {
+    let other = |why: String| (false, why);
+    let p = job.params;
+    let under_mm = job.max_indent_mm + p.shell_mm;
+    let lowest = job.tin.lowest_in(poly) - under_mm - p.socket_depth_mm;
+    if lowest < job.floor_mm {
+        return Err((
+            true,
+            format!(
+                "the shell would reach down to {lowest:.1} mm, below the {:.1} mm a shell needs under it",
+                job.floor_mm
+            ),
+        ));
+    }
+    let half = job.side_mm / 2.0 + job.fit_offset_mm + p.wall_mm;
+    let centres = layout(poly, half, p.spacing_mm);
+    if centres.is_empty() {
+        return Err(other(format!(
+            "no room for three pillars: their sockets are {:.1} mm wide and the lattice is {} mm or finer",
+            2.0 * half,
+            p.spacing_mm
+        )));
+    }
+    // The code goes between the sockets: place it in the footprint with them as holes.
+    let code = label.and_then(|(code, lp)| {
+        let mut room = poly.clone();
+        for &c in &centres {
+            room.interiors_push(square(c, half + MARGIN_MM).exterior().clone());
+        }
+        place(code, &room, lp).ok().map(|l| (plate(&l.letters, lp.stroke_mm), l, lp.depth_mm))
+    });
+    let socket = job.side_mm / 2.0 + job.fit_offset_mm;
+    let mut bosses: Vec<Boss> = centres
+        .iter()
+        .map(|&c| Boss {
+            area: MultiPolygon(vec![square(c, half)]),
+            minus: MultiPolygon(vec![square(c, socket)]),
+            depth_mm: p.socket_depth_mm,
+        })
+        .collect();
+    if let Some((pl, l, depth)) = &code {
+        bosses.push(Boss { area: MultiPolygon(vec![pl.clone()]), minus: l.letters.clone(), depth_mm: *depth });
+    }
+    let under_tin = Offset(job.tin, -under_mm);
+    let (shell, _) = extrude_base(
+        poly,
+        job.tin,
+        job.beds,
+        job.min_thickness_mm,
+        Under::Shell { surface: &under_tin, bosses: &bosses },
+    )
+    .map_err(|e| other(format!("the shell cannot be built: {e}")))?;
+    let (lo, hi) =
+        shell.vertices.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v[2]), hi.max(v[2])));
+    if lo < job.floor_mm {
+        return Err((
+            true,
+            format!(
+                "the shell would reach down to {lo:.1} mm, below the {:.1} mm a shell needs under it",
+                job.floor_mm
+            ),
+        ));
+    }
+    if hi - lo > job.max_height_mm {
+        return Err(other(format!(
+            "the shell alone is {:.1} mm tall, more than the printer's {} mm",
+            hi - lo,
+            job.max_height_mm
+        )));
+    }
+    let opts = ExtrudeOptions { min_thickness_mm: job.min_thickness_mm };
+    let mut pillars = Vec::with_capacity(centres.len());
+    for &c in &centres {
+        let foot = square(c, job.side_mm / 2.0);
+        let s = extrude(&foot, &under_tin, &Flat(0.0), &opts)
+            .map_err(|e| other(format!("a pillar cannot be built: {e}")))?;
+        let top = s.vertices.iter().map(|v| v[2]).fold(0.0, f64::max);
+        if top > job.max_length_mm {
+            return Err(other(format!(
+                "its pillars would be up to {top:.1} mm long, and lying down on the bed they fit {:.1} mm",
+                job.max_length_mm
+            )));
+        }
+        pillars.push((foot, s));
+    }
+    Ok((Shelled { shell, pillars }, code.map(|(_, l, _)| l.height_mm)))
+}
