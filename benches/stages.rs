@@ -2,7 +2,8 @@
 //!
 //! For each example config, runs the whole pipeline uncached a few times and
 //! reports the median seconds of every stage, then a warm (all cached) build and
-//! a warm build after a fit-offset change (design and pack rerun).
+//! a warm build after a fit-offset change (design and pack rerun), and one
+//! with shells on pillars switched on.
 //! Where `osmium` is installed, times `osmium export` of the same OSM file as
 //! a reference for ingest. Set `LANDSCAPER_BENCH_RUNS` to change the count;
 //! `configs/juan_de_fuca.json` (6.5 M DEM samples) runs once. Segmentation is
@@ -78,6 +79,18 @@ fn main() {
         let reran: Vec<&str> = report.stages.iter().filter(|s| s.cache != CacheState::Hit).map(|s| s.name).collect();
         assert_eq!(reran, ["design", "pack"]);
         println!("{name:<10} {:<12} {:>10.3}", "offset +0.1", t.elapsed().as_secs_f64());
+        // Shells on pillars: design and pack rerun.
+        let mut shells = tuned.clone();
+        shells.pillars.enabled = true;
+        let t = Instant::now();
+        let (report, _) = build(&shells, &warm).expect("build");
+        let design = report.stages.iter().find(|s| s.name == "design").map_or(0.0, |s| s.seconds);
+        println!(
+            "{name:<10} {:<12} {:>10.3}            design {design:.3} s, {} shells",
+            "pillars on",
+            t.elapsed().as_secs_f64(),
+            report.totals.shells.as_ref().map_or(0, |s| s.shells)
+        );
         segment_per_layer(name, &cfg);
         for osm in &cfg.inputs.osm {
             let t = Instant::now();

@@ -36,8 +36,9 @@ pub struct PillarParams {
     /// Build tall base pieces as shells on pillars. Pieces taller than the
     /// printer are built so wherever they can be, even when this is off.
     pub enabled: bool,
-    /// A base piece becomes a shell only if the shell's lowest point (its
-    /// sockets' bottoms included) is at least this high (mm).
+    /// A base piece becomes a shell only if the shell's underside is at
+    /// least this high (mm) everywhere; pillars stand only where their
+    /// sockets' bottoms are too.
     pub min_height_mm: f64,
     /// The shell's thickness under its deepest bed (mm); elsewhere it is
     /// thicker by that bed's indent.
@@ -164,9 +165,10 @@ fn square(c: [f64; 2], h: f64) -> Polygon<f64> {
 const MARGIN_MM: f64 = 1.0;
 
 /// Pillar centres inside `poly` whose bosses (half-side `half`) fit with a
-/// margin: the lattice of `spacing`, or of half or a quarter of it if that
-/// leaves fewer than three pillars not in a line. Empty if none does.
-pub(crate) fn layout(poly: &Polygon<f64>, half: f64, spacing: f64) -> Vec<[f64; 2]> {
+/// margin, where `ok`: the lattice of `spacing`, or of half or a quarter of
+/// it if that leaves fewer than three pillars not in a line. Empty if none
+/// does.
+pub(crate) fn layout(poly: &Polygon<f64>, half: f64, spacing: f64, ok: impl Fn([f64; 2]) -> bool) -> Vec<[f64; 2]> {
     let Some(b) = poly.bounding_rect() else { return Vec::new() };
     for s in [spacing, spacing / 2.0, spacing / 4.0] {
         // Bosses keep a margin between each other too.
@@ -180,7 +182,7 @@ pub(crate) fn layout(poly: &Polygon<f64>, half: f64, spacing: f64) -> Vec<[f64; 
             for i in i0..=i1 {
                 let c = [(i as f64 + 0.5) * s, (j as f64 + 0.5) * s];
                 let room = square(c, half + MARGIN_MM);
-                if poly.contains(&room) {
+                if poly.contains(&room) && ok(c) {
                     out.push(c);
                 }
             }
@@ -263,7 +265,7 @@ pub(crate) fn build(
     let other = |why: String| (false, why);
     let p = job.params;
     let under_mm = job.max_indent_mm + p.shell_mm;
-    let lowest = job.tin.lowest_in(poly) - under_mm - p.socket_depth_mm;
+    let lowest = job.tin.lowest_in(poly) - under_mm;
     if lowest < job.floor_mm {
         return Err((
             true,
@@ -274,12 +276,16 @@ pub(crate) fn build(
         ));
     }
     let half = job.side_mm / 2.0 + job.fit_offset_mm + p.wall_mm;
-    let centres = layout(poly, half, p.spacing_mm);
+    // A socket hangs down from the underside: only where it stays above the floor.
+    let high = |c: [f64; 2]| job.tin.lowest_in(&square(c, half)) - under_mm - p.socket_depth_mm >= job.floor_mm;
+    let centres = layout(poly, half, p.spacing_mm, high);
     if centres.is_empty() {
         return Err(other(format!(
-            "no room for three pillars: their sockets are {:.1} mm wide and the lattice is {} mm or finer",
+            "no room for three pillars: their sockets are {:.1} mm wide, the lattice is {} mm or finer, and a \
+             socket's bottom must be at least {:.1} mm up",
             2.0 * half,
-            p.spacing_mm
+            p.spacing_mm,
+            job.floor_mm
         )));
     }
     // The code goes between the sockets: place it in the footprint with them as holes.

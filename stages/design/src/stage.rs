@@ -21,7 +21,7 @@ use crate::tin::TinSurface;
 use crate::DesignError;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 7;
+pub const VERSION: u32 = 8;
 
 /// A print layer (mm), the unit of the engraving depth of thin pieces.
 const LAYER_MM: f64 = 0.2;

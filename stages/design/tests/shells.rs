@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::world::{params, tall_world, world};
+use common::world::{params, sloped_world, tall_world, world};
 use geo::{BoundingRect, Contains};
 use landscaper_design::{check, design, Designed, DesignedPiece, PieceKind, Solid, PILLAR_LAYER};
 use landscaper_model::NoProgress;
@@ -139,4 +139,28 @@ fn pieces_taller_than_the_printer_become_shells_even_when_pillars_are_off() {
     let d = design(&t, &tri, &seg, &p, &NoProgress).unwrap();
     assert!(!d.summary.too_tall.is_empty());
     assert!(d.summary.not_shelled.iter().all(|n| n.reason.contains("mm tall")), "{:?}", d.summary.not_shelled);
+}
+
+#[test]
+fn on_a_slope_the_pieces_too_tall_become_shells_with_pillars_where_it_is_high() {
+    let (t, tri, seg) = sloped_world();
+    let mut p = params(0.4);
+    p.max_height_mm = 45.0;
+    let d = design(&t, &tri, &seg, &p, &NoProgress).unwrap();
+    assert!(d.summary.too_tall.is_empty(), "{:?} {:?}", d.summary.too_tall, d.summary.not_shelled);
+    assert!(d.summary.shells > 0 && d.pieces.iter().any(|q| q.layer == "base" && q.kind == PieceKind::Solid));
+    for q in &d.pieces {
+        printable(q);
+        let r = check(q.printed().0);
+        assert!(r.bbox[1][2] - r.bbox[0][2] <= 45.0, "{}: {:?}", q.code, r.bbox);
+        if q.kind == PieceKind::Shell {
+            // Down to the floor between the pillars, never through the table.
+            assert!(r.bbox[0][2] >= 1.0, "{}: {:?}", q.code, r.bbox);
+            // The pillars stand where it is high: the lowest is above the socket depth.
+            let pillars = d.pieces.iter().filter(|x| x.code.starts_with(&format!("{}-P", q.code)));
+            for x in pillars {
+                assert!(x.size_mm[2] >= p.pillars.socket_depth_mm + 1.0, "{}: {:?}", x.code, x.size_mm);
+            }
+        }
+    }
 }

@@ -289,8 +289,8 @@ pub struct Pillars {
     /// Build every base piece that is tall enough as a shell on pillars.
     #[serde(default)]
     pub enabled: bool,
-    /// Only where the shell's lowest point (its sockets' bottoms) is at
-    /// least this high, in mm.
+    /// Only pieces whose shell's underside is at least this high everywhere,
+    /// in mm; pillars stand only where their sockets' bottoms are too.
     #[serde(default = "d_pillar_min_height")]
     pub min_height_mm: f64,
     /// The shell's thickness under its deepest bed in mm (elsewhere thicker by that indent).

@@ -48,7 +48,8 @@ pub fn pack(designed: &Designed, params: &PackParams, progress: &dyn ProgressSin
             let est = estimate::piece(solid, p.volume_mm3, area, perimeter, params);
             if est.height_mm > params.max_height_mm + 1e-9 {
                 return Err(format!(
-                    "{:.1} mm tall; the printer prints at most {:.1} mm",
+                    "{:.1} mm tall; the printer prints at most {:.1} mm (the terrain rises too much within the \
+                     piece: less vertical exaggeration, or a smaller printer.bed, gives smaller pieces)",
                     est.height_mm, params.max_height_mm
                 ));
             }

@@ -263,6 +263,19 @@ pub fn assembly_svg(designed: &Designed, packed: &Packed) -> String {
         for j in 0..k {
             let _ = writeln!(o, r##"<use href="#placed-{}"/>"##, j + 1);
         }
+        // Pillars stand where the shells will go: show their outlines.
+        if layer == landscaper_design::PILLAR_LAYER {
+            for p in designed.pieces.iter().filter(|p| p.kind == landscaper_design::PieceKind::Shell) {
+                let _ = writeln!(
+                    o,
+                    r##"<path d="{}" fill="none" fill-rule="evenodd" stroke="#999999" stroke-width="{}" stroke-dasharray="{} {}"/>"##,
+                    path_d(&p.footprint, &f),
+                    n(sw),
+                    n(unit),
+                    n(unit)
+                );
+            }
+        }
         for p in &mine {
             let dash = if printed.contains(p.code.as_str()) {
                 String::new()

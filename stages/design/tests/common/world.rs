@@ -68,6 +68,22 @@ pub fn tall_world() -> (Terrain, Triangulated, SegmentOutput) {
     stages(t, Bed::Rectangle([60.0, 60.0]))
 }
 
+/// [`world`] on a slope rising 0.6 mm per mm towards +x, from 2 to 62 mm.
+pub fn sloped_world() -> (Terrain, Triangulated, SegmentOutput) {
+    let g = grid(30, 30, 4.0, [-8.0, -8.0], |x, y| bumpy(x, y, 0.05) + 2.0 + 0.6 * x.clamp(0.0, 100.0));
+    let t = terrain(
+        rect(0.0, 0.0, 100.0, 100.0),
+        g,
+        &["water", "buildings", "forest"],
+        vec![
+            (0, mp(rect(20.0, 20.0, 45.0, 45.0))),
+            (1, mp(rect(45.0, 20.0, 55.0, 30.0))),
+            (2, mp(rect(60.0, 60.0, 90.0, 90.0))),
+        ],
+    );
+    stages(t, Bed::Rectangle([60.0, 60.0]))
+}
+
 /// Two beds of the same indent (buildings, forest) touching at one corner,
 /// (60, 40), and a third bed (water, deeper) touching the forest at (40, 60).
 pub fn pinched_world() -> (Terrain, Triangulated, SegmentOutput) {
