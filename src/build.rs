@@ -226,6 +226,11 @@ fn write_sessions(
     write("assembly.svg", assembly.as_bytes())?;
     let png = landscaper_pack::assembly_png(&assembly).map_err(|e| Error::Internal(e.to_string()))?;
     write("assembly.png", &png)?;
+    if !d.pieces.is_empty() {
+        let preview =
+            landscaper_pack::preview_png(d, landscaper_pack::PREVIEW_PX).map_err(|e| Error::Internal(e.to_string()))?;
+        write("preview.png", &preview)?;
+    }
     for u in &packed.unplaced {
         tracing::warn!("piece {} is in no print session: {}", u.code, u.reason);
     }

@@ -77,7 +77,7 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
             .map(|e| (e.file_name().to_string_lossy().into_owned(), std::fs::read(e.path()).unwrap()))
             .collect();
         v.sort();
-        for f in ["assembly.svg", "sessions.svg", "assembly.png", "model.3mf"] {
+        for f in ["assembly.svg", "sessions.svg", "assembly.png", "model.3mf", "preview.png"] {
             v.push((f.to_string(), std::fs::read(out.join(f)).unwrap()));
         }
         v
@@ -88,9 +88,13 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let gj: serde_json::Value = serde_json::from_slice(&first).unwrap();
     assert!(gj["features"].as_array().unwrap().len() > 20);
 
+    let mtime = |f: &str| std::fs::metadata(out.join(f)).unwrap().modified().unwrap();
+    let before = ["model.3mf", "assembly.png", "pieces/B-C1R1.stl"].map(mtime);
     let o = build(&cfg, &out, &cache, &["--debug-geojson"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(cache_states(&report(&out)), hits(6));
+    // Files that would get the same bytes are left alone.
+    assert_eq!(["model.3mf", "assembly.png", "pieces/B-C1R1.stl"].map(mtime), before);
     assert_eq!(report(&out)["stages"][0]["summary"], r["stages"][0]["summary"], "a hit reports the same summary");
     // Deterministic: a warm build writes the same bytes as the cold one, and so does an uncached one.
     assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);

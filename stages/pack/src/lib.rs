@@ -8,7 +8,8 @@
 //!   raster), [`place`] (first fit over plates, bottom-left over rotations).
 //! * [`estimate`]: filament and print time.
 //! * [`files`]: the session 3MF and STL; [`svg`]: the plates and the assembly
-//!   guide; [`png`]: the guide as a PNG; [`slicer`]: PrusaSlicer's own estimate.
+//!   guide; [`png`]: the guide as a PNG; [`preview`]: a shaded picture of the
+//!   assembled model; [`slicer`]: PrusaSlicer's own estimate.
 
 pub mod estimate;
 pub mod files;
@@ -18,6 +19,7 @@ pub mod label;
 pub mod params;
 pub mod place;
 pub mod png;
+pub mod preview;
 pub mod raster;
 pub mod slicer;
 pub mod stage;
@@ -28,6 +30,7 @@ pub mod verify;
 pub use files::{session_3mf, session_solids, session_stl, slug};
 pub use params::PackParams;
 pub use png::assembly_png;
+pub use preview::{preview_png, PREVIEW_PX};
 pub use stage::{pack, VERSION};
 pub use svg::{assembly_svg, sessions_svg};
 pub use types::{MaterialCount, PackSummary, Packed, Placement, Session, ShellSavings, Unplaced};

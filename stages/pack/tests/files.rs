@@ -183,3 +183,24 @@ fn prusa_slicer_slices_a_session() {
         s.file_stem, ours, s.print_minutes, e.print_minutes
     );
 }
+
+#[test]
+fn the_preview_shows_every_colour_shaded_and_is_deterministic() {
+    // A red slab beside a blue one, seen from the south-west.
+    let a = piece("A", "base", "red", [200, 30, 30], vec![rect(0.0, 0.0, 40.0, 40.0)], Plane(0.0, 0.0, 0.0), 10.0);
+    let b = piece("B", "water", "blue", [30, 60, 200], vec![rect(50.0, 0.0, 40.0, 40.0)], Plane(0.0, 0.0, 0.0), 4.0);
+    let d = designed(vec![a, b]);
+    let png = landscaper_pack::preview_png(&d, 400).unwrap();
+    assert_eq!(png, landscaper_pack::preview_png(&d, 400).unwrap(), "the same bytes every time");
+    let img = resvg::tiny_skia::Pixmap::decode_png(&png).unwrap();
+    assert_eq!(img.width().max(img.height()), 400);
+    let px: Vec<[u32; 3]> = img.data().chunks(4).map(|c| [c[0], c[1], c[2]].map(u32::from)).collect();
+    let share = |f: &dyn Fn(&[u32; 3]) -> bool| px.iter().filter(|p| f(p)).count() as f64 / px.len() as f64;
+    let red = share(&|p| p[0] > 2 * p[2].max(10) && p[0] > 40);
+    let blue = share(&|p| p[2] > 2 * p[0].max(10) && p[2] > 40);
+    let white = share(&|p| *p == [255, 255, 255]);
+    assert!(red > 0.1 && blue > 0.05 && white > 0.2, "red {red}, blue {blue}, white {white}");
+    // Shaded: the tops and the two visible sides of a slab differ in brightness.
+    let reds: std::collections::BTreeSet<u32> = px.iter().filter(|p| p[0] > 2 * p[2].max(10)).map(|p| p[0]).collect();
+    assert!(reds.len() >= 3, "{reds:?}");
+}
