@@ -8,6 +8,7 @@ use landscaper_model::Config;
 use crate::dag::{RunError, StageRecord};
 use crate::pipeline::Pipeline;
 use crate::report::{write_atomic, PieceRecord, Report};
+use rayon::prelude::*;
 
 /// A failed command: `Input` is the user's to fix (exit 2), `Internal` is ours (exit 1).
 #[derive(Debug, thiserror::Error)]
@@ -139,8 +140,12 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
     write("segments.svg", landscaper_segment::svg(&seg.layers, &seg.segmented).as_bytes())?;
     let designed: &landscaper_design::Designed = run.output(p.design).expect("asked for");
     let packed: &landscaper_pack::Packed = run.output(p.pack).expect("asked for");
+    let t = std::time::Instant::now();
     let mut pieces = write_pieces(cfg, &out, designed)?;
+    tracing::debug!(seconds = t.elapsed().as_secs_f64(), "wrote the pieces and model.3mf");
+    let t = std::time::Instant::now();
     let sessions = write_sessions(cfg, &out, designed, packed)?;
+    tracing::debug!(seconds = t.elapsed().as_secs_f64(), "wrote the sessions and pictures");
     for piece in &mut pieces {
         piece.session =
             packed.sessions.iter().find(|s| s.placements.iter().any(|pl| pl.code == piece.code)).map(|s| s.index);
@@ -198,38 +203,49 @@ fn write_sessions(
 ) -> Result<Vec<crate::report::SessionRecord>, Error> {
     use landscaper_model::config::Format;
     let write = |rel: &str, bytes: &[u8]| write_out(out, rel, bytes);
-    let mut keep = std::collections::BTreeSet::new();
-    let mut records = Vec::new();
-    for s in &packed.sessions {
-        let file = landscaper_pack::files::threemf_path(s);
-        write(&file, &landscaper_pack::session_3mf(d, s, &crate::pipeline::pack_params(cfg)))?;
-        keep.insert(file.trim_start_matches("sessions/").to_string());
-        if cfg.output.formats.contains(&Format::Stl) {
-            let stl = landscaper_pack::files::stl_path(s);
-            write(&stl, &landscaper_pack::session_stl(d, s))?;
-            keep.insert(stl.trim_start_matches("sessions/").to_string());
-        }
-        records.push(crate::report::SessionRecord {
-            index: s.index,
-            material: s.material.clone(),
-            file,
-            pieces: s.placements.iter().map(|p| p.code.clone()).collect(),
-            filament_g: s.filament_g,
-            print_minutes: s.print_minutes,
-            bed_fill: s.bed_fill,
-        });
-    }
-    remove_stale(&out.join("sessions"), &[".3mf", ".stl"], &keep);
     let params = crate::pipeline::pack_params(cfg);
+    let stl = cfg.output.formats.contains(&Format::Stl);
+    // One session's files and record, and the file names to keep (in parallel: they are independent).
+    let written: Vec<(Vec<String>, crate::report::SessionRecord)> = packed
+        .sessions
+        .par_iter()
+        .map(|s| {
+            let file = landscaper_pack::files::threemf_path(s);
+            write(&file, &landscaper_pack::session_3mf(d, s, &params))?;
+            let mut keep = vec![file.trim_start_matches("sessions/").to_string()];
+            if stl {
+                let stl = landscaper_pack::files::stl_path(s);
+                write(&stl, &landscaper_pack::session_stl(d, s))?;
+                keep.push(stl.trim_start_matches("sessions/").to_string());
+            }
+            let record = crate::report::SessionRecord {
+                index: s.index,
+                material: s.material.clone(),
+                file,
+                pieces: s.placements.iter().map(|p| p.code.clone()).collect(),
+                filament_g: s.filament_g,
+                print_minutes: s.print_minutes,
+                bed_fill: s.bed_fill,
+            };
+            Ok((keep, record))
+        })
+        .collect::<Result<_, Error>>()?;
+    let keep: std::collections::BTreeSet<String> = written.iter().flat_map(|(k, _)| k.iter().cloned()).collect();
+    let records: Vec<crate::report::SessionRecord> = written.into_iter().map(|(_, r)| r).collect();
+    remove_stale(&out.join("sessions"), &[".3mf", ".stl"], &keep);
     write("sessions.svg", landscaper_pack::sessions_svg(packed, &params).as_bytes())?;
     let assembly = landscaper_pack::assembly_svg(d, packed);
     write("assembly.svg", assembly.as_bytes())?;
+    let t = std::time::Instant::now();
     let png = landscaper_pack::assembly_png(&assembly).map_err(|e| Error::Internal(e.to_string()))?;
     write("assembly.png", &png)?;
+    tracing::debug!(seconds = t.elapsed().as_secs_f64(), "wrote assembly.png");
+    let t = std::time::Instant::now();
     if !d.pieces.is_empty() {
         let preview =
             landscaper_pack::preview_png(d, landscaper_pack::PREVIEW_PX).map_err(|e| Error::Internal(e.to_string()))?;
         write("preview.png", &preview)?;
+        tracing::debug!(seconds = t.elapsed().as_secs_f64(), "wrote preview.png");
     }
     for u in &packed.unplaced {
         tracing::warn!("piece {} is in no print session: {}", u.code, u.reason);
@@ -247,30 +263,34 @@ fn write_pieces(cfg: &Config, out: &Path, d: &landscaper_design::Designed) -> Re
     let broken: std::collections::BTreeMap<&str, &str> =
         d.summary.not_manifold.iter().map(|s| (s.code.as_str(), s.reason.as_str())).collect();
     let printable = |p: &&landscaper_design::DesignedPiece| !broken.contains_key(p.code.as_str());
-    let mut records = Vec::new();
-    for piece in &d.pieces {
-        let problem = broken.get(piece.code.as_str()).map(|r| format!("failed the mesh check: {r}"));
-        if let Some(p) = &problem {
-            tracing::warn!("piece {} is not written: {p}", piece.code);
-        }
-        let file = (stl && problem.is_none()).then(|| format!("pieces/{}.stl", piece.code));
-        if let Some(f) = &file {
-            write(f, &landscaper_design::stl::stl_bytes(&piece.solid, &piece.code))?;
-        }
-        records.push(PieceRecord {
-            code: piece.code.clone(),
-            layer: piece.layer.clone(),
-            kind: piece.kind,
-            material: piece.material.clone(),
-            file,
-            size_mm: piece.size_mm,
-            triangles: piece.solid.triangles.len(),
-            volume_mm3: piece.volume_mm3,
-            label_mm: piece.label_mm,
-            session: None,
-            problem,
-        });
-    }
+    // The pieces' files in parallel (they are independent), their records in order.
+    let records: Vec<PieceRecord> = d
+        .pieces
+        .par_iter()
+        .map(|piece| {
+            let problem = broken.get(piece.code.as_str()).map(|r| format!("failed the mesh check: {r}"));
+            if let Some(p) = &problem {
+                tracing::warn!("piece {} is not written: {p}", piece.code);
+            }
+            let file = (stl && problem.is_none()).then(|| format!("pieces/{}.stl", piece.code));
+            if let Some(f) = &file {
+                write(f, &landscaper_design::stl::stl_bytes(&piece.solid, &piece.code))?;
+            }
+            Ok(PieceRecord {
+                code: piece.code.clone(),
+                layer: piece.layer.clone(),
+                kind: piece.kind,
+                material: piece.material.clone(),
+                file,
+                size_mm: piece.size_mm,
+                triangles: piece.solid.triangles.len(),
+                volume_mm3: piece.volume_mm3,
+                label_mm: piece.label_mm,
+                session: None,
+                problem,
+            })
+        })
+        .collect::<Result<_, Error>>()?;
     // Pieces of an earlier build with other codes would mislead: remove them.
     let current: std::collections::BTreeSet<String> =
         d.pieces.iter().filter(printable).map(|p| format!("{}.stl", p.code)).collect();

@@ -11,7 +11,8 @@ use landscaper_model::Config;
 #[derive(Parser)]
 #[command(name = "landscaper", version, about = "Turns a piece of the Earth into a 3D-printable scale model")]
 struct Cli {
-    /// More log output (-v: info, -vv: debug). RUST_LOG overrides.
+    /// More log output (-v: info, -vv: debug of Landscaper's own crates,
+    /// -vvv: debug of everything). RUST_LOG overrides.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
     verbose: u8,
     /// Only errors; no progress bars, no table.
@@ -104,10 +105,16 @@ fn main() -> ExitCode {
 }
 
 fn init_logging(verbose: u8, quiet: bool) {
+    // Debug output is ours only: the geometry crates log every step of their
+    // algorithms at debug level.
     let level = match (quiet, verbose) {
         (true, _) => "error",
         (_, 0) => "warn",
         (_, 1) => "info",
+        (_, 2) => {
+            "warn,landscaper=debug,landscaper_cache=debug,landscaper_ingest=debug,landscaper_triangulate=debug,\
+                   landscaper_mark=debug,landscaper_segment=debug,landscaper_design=debug,landscaper_pack=debug"
+        }
         _ => "debug",
     };
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()

@@ -84,8 +84,11 @@ pub fn model_xml(objects: &[(String, &Solid, [u8; 3], String)]) -> String {
             escape(name),
             pindex[i]
         );
+        // Single precision, as readers store it (and design's vertices are):
+        // the shortest text that reads back as the same number.
         for v in &solid.vertices {
-            let _ = writeln!(x, "     <vertex x=\"{}\" y=\"{}\" z=\"{}\"/>", v[0] + 0.0, v[1] + 0.0, v[2] + 0.0);
+            let [a, b, c] = v.map(|c| c as f32 + 0.0);
+            let _ = writeln!(x, "     <vertex x=\"{a}\" y=\"{b}\" z=\"{c}\"/>");
         }
         x.push_str("    </vertices>\n    <triangles>\n");
         for t in &solid.triangles {
