@@ -57,6 +57,10 @@ fn invalid_value() {
     fails_with(&text, "check", &["region.bbox", "min < max"]);
     let text = OK.replace("\"inputs\"", "\"priorities\": [\"lakes\"], \"inputs\"");
     fails_with(&text, "check", &["priorities[0]", "unknown class `lakes`", "water"]);
+    let text = OK.replace("\"inputs\"", "\"pillars\": { \"enabled\": true, \"shell_mm\": 0.2 }, \"inputs\"");
+    fails_with(&text, "check", &["pillars.shell_mm", "thinner than the nozzle"]);
+    let text = OK.replace("\"inputs\"", "\"pillars\": { \"spacing_mm\": 0 }, \"inputs\"");
+    fails_with(&text, "check", &["pillars.spacing_mm", "positive"]);
 }
 
 #[test]
