@@ -18,7 +18,17 @@ fn mp(p: Polygon<f64>) -> MultiPolygon<f64> {
 /// meet), a forest with a hole reaching the region's edge (steps meet the
 /// outer wall) and large enough to be cut, a small field.
 pub fn world() -> (Terrain, Triangulated, SegmentOutput) {
-    let g = grid(30, 30, 4.0, [-8.0, -8.0], |x, y| bumpy(x, y, 0.05) + 2.0);
+    world_at(2.0)
+}
+
+/// [`world`] raised 40 mm: tall enough for shells on pillars.
+pub fn tall_world() -> (Terrain, Triangulated, SegmentOutput) {
+    world_at(40.0)
+}
+
+/// [`world`] with its terrain `lift` mm above the base's bottom.
+fn world_at(lift: f64) -> (Terrain, Triangulated, SegmentOutput) {
+    let g = grid(30, 30, 4.0, [-8.0, -8.0], |x, y| bumpy(x, y, 0.05) + lift);
     let forest = poly(
         &[[5.0, 55.0], [100.0, 55.0], [100.0, 95.0], [5.0, 95.0]],
         &[&[[30.0, 65.0], [30.0, 80.0], [45.0, 80.0], [45.0, 65.0]]],
@@ -50,22 +60,6 @@ pub fn params(offset: f64) -> DesignParams {
         labels: Some(landscaper_design::engrave::LabelParams::default()),
         pillars: landscaper_design::PillarParams::default(),
     }
-}
-
-/// [`world`] raised 40 mm: tall enough for shells on pillars.
-pub fn tall_world() -> (Terrain, Triangulated, SegmentOutput) {
-    let g = grid(30, 30, 4.0, [-8.0, -8.0], |x, y| bumpy(x, y, 0.05) + 40.0);
-    let forest = poly(
-        &[[5.0, 55.0], [100.0, 55.0], [100.0, 95.0], [5.0, 95.0]],
-        &[&[[30.0, 65.0], [30.0, 80.0], [45.0, 80.0], [45.0, 65.0]]],
-    );
-    let t = terrain(
-        rect(0.0, 0.0, 100.0, 100.0),
-        g,
-        &["water", "buildings", "forest"],
-        vec![(0, mp(rect(20.0, 20.0, 45.0, 45.0))), (1, mp(rect(45.0, 20.0, 55.0, 30.0))), (2, mp(forest))],
-    );
-    stages(t, Bed::Rectangle([60.0, 60.0]))
 }
 
 /// [`world`] on a slope rising 0.6 mm per mm towards +x, from 2 to 62 mm.
