@@ -264,7 +264,8 @@ pub(crate) fn build(
 ) -> Result<(Shelled, Option<f64>), (bool, String)> {
     let other = |why: String| (false, why);
     let p = job.params;
-    let under_mm = job.max_indent_mm + p.shell_mm;
+    // (never thinner than anything may be)
+    let under_mm = job.max_indent_mm + p.shell_mm.max(job.min_thickness_mm);
     let lowest = job.tin.lowest_in(poly) - under_mm;
     if lowest < job.floor_mm {
         return Err((
@@ -288,13 +289,17 @@ pub(crate) fn build(
             job.floor_mm
         )));
     }
-    // The code goes between the sockets: place it in the footprint with them as holes.
+    // The code goes between the sockets: place it in the footprint with them
+    // as holes (half the margin round each, so no two holes overlap). The
+    // plate grows the letters by at most half the label margin (√2 of that
+    // diagonally), so it stays inside the room.
     let code = label.and_then(|(code, lp)| {
         let mut room = poly.clone();
         for &c in &centres {
-            room.interiors_push(square(c, half + MARGIN_MM).exterior().clone());
+            room.interiors_push(square(c, half + MARGIN_MM / 2.0).exterior().clone());
         }
-        place(code, &room, lp).ok().map(|l| (plate(&l.letters, lp.stroke_mm), l, lp.depth_mm))
+        let grow = lp.stroke_mm.min(lp.margin_mm / 2.0);
+        place(code, &room, lp).ok().map(|l| (plate(&l.letters, grow), l, lp.depth_mm))
     });
     let socket = job.side_mm / 2.0 + job.fit_offset_mm;
     let mut bosses: Vec<Boss> = centres
@@ -309,16 +314,26 @@ pub(crate) fn build(
         bosses.push(Boss { area: MultiPolygon(vec![pl.clone()]), minus: l.letters.clone(), depth_mm: *depth });
     }
     let under_tin = Offset(job.tin, -under_mm);
-    let (shell, _) = extrude_base(
-        poly,
-        job.tin,
-        job.beds,
-        job.min_thickness_mm,
-        Under::Shell { surface: &under_tin, bosses: &bosses },
-    )
-    .map_err(|e| other(format!("the shell cannot be built: {e}")))?;
-    let (lo, hi) =
-        shell.vertices.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v[2]), hi.max(v[2])));
+    let shell_with = |bosses: &[Boss]| {
+        let (shell, _) =
+            extrude_base(poly, job.tin, job.beds, job.min_thickness_mm, Under::Shell { surface: &under_tin, bosses })
+                .map_err(|e| other(format!("the shell cannot be built: {e}")))?;
+        let lo = shell.vertices.iter().map(|v| v[2]).fold(f64::INFINITY, f64::min);
+        Ok((shell, lo))
+    };
+    // The code is a nicety: if its plate spoils the shell (or hangs too low), leave it off.
+    let mut code = code;
+    let (shell, lo) = match shell_with(&bosses) {
+        Ok((s, lo)) if code.is_none() || lo >= job.floor_mm => (s, lo),
+        _ if code.is_some() => {
+            bosses.pop();
+            code = None;
+            shell_with(&bosses)?
+        }
+        Err(e) => return Err(e),
+        Ok(x) => x,
+    };
+    let hi = shell.vertices.iter().map(|v| v[2]).fold(f64::NEG_INFINITY, f64::max);
     if lo < job.floor_mm {
         return Err((
             true,
@@ -342,7 +357,7 @@ pub(crate) fn build(
         let s = extrude(&foot, &under_tin, &Flat(0.0), &opts)
             .map_err(|e| other(format!("a pillar cannot be built: {e}")))?;
         let top = s.vertices.iter().map(|v| v[2]).fold(0.0, f64::max);
-        if top > job.max_length_mm {
+        if top.hypot(job.side_mm) > job.max_length_mm {
             return Err(other(format!(
                 "its pillars would be up to {top:.1} mm long, and lying down on the bed they fit {:.1} mm",
                 job.max_length_mm

@@ -21,7 +21,7 @@ use crate::tin::TinSurface;
 use crate::DesignError;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 8;
+pub const VERSION: u32 = 9;
 
 /// A print layer (mm), the unit of the engraving depth of thin pieces.
 const LAYER_MM: f64 = 0.2;
@@ -277,7 +277,9 @@ fn shelled(
         .map(|(i, _)| i);
     for (i, poly) in d.footprint.0.iter().enumerate() {
         let label = labels.filter(|_| Some(i) == largest).map(|lp| (d.code.as_str(), lp));
-        let (s, h) = crate::shell::build(poly, job, label)?;
+        let n = d.footprint.0.len();
+        let (s, h) = crate::shell::build(poly, job, label)
+            .map_err(|(low, why)| (low, if n > 1 { format!("island {} of {n}: {why}", i + 1) } else { why }))?;
         label_mm = label_mm.or(h);
         append(&mut shell, s.shell);
         feet.extend(s.pillars);

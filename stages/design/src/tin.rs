@@ -112,15 +112,30 @@ impl TinSurface {
         best
     }
 
-    /// The lowest height over `poly`: at a vertex of its boundary or a TIN
-    /// vertex inside it (the surface is linear in between).
+    /// The lowest height over `poly`: at a vertex of its boundary, where a
+    /// TIN edge crosses its boundary, or at a TIN vertex inside it (the
+    /// surface is linear in between).
     pub fn lowest_in(&self, poly: &geo_types::Polygon<f64>) -> f64 {
         use geo::{BoundingRect, Contains};
         let mut low = f64::INFINITY;
-        for c in std::iter::once(poly.exterior()).chain(poly.interiors()).flat_map(|r| r.0.iter()) {
-            low = low.min(self.height(c.x, c.y));
-        }
         let Some(b) = poly.bounding_rect() else { return low };
+        let mut edges = Vec::new();
+        self.breaklines([b.min().x, b.min().y], [b.max().x, b.max().y], &mut edges);
+        let grid = crate::seggrid::SegGrid::new(edges);
+        let mut near = Vec::new();
+        for ring in std::iter::once(poly.exterior()).chain(poly.interiors()) {
+            for l in ring.lines() {
+                let (p, q) = ([l.start.x, l.start.y], [l.end.x, l.end.y]);
+                low = low.min(self.height(p[0], p[1]));
+                let bb = [[p[0].min(q[0]), p[1].min(q[1])], [p[0].max(q[0]), p[1].max(q[1])]];
+                grid.query(bb, &mut near);
+                for &i in &near {
+                    if let Some(t) = crossing(p, q, grid.segs[i as usize]) {
+                        low = low.min(self.height(p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])));
+                    }
+                }
+            }
+        }
         self.cells([[b.min().x, b.min().y], [b.max().x, b.max().y]], |c| {
             for &t in self.cell_items(c) {
                 for v in self.triangles[t as usize] {
@@ -143,6 +158,18 @@ impl TinSurface {
     pub fn is_empty(&self) -> bool {
         self.triangles.is_empty()
     }
+}
+
+/// Where segment `p → q` crosses segment `s`, as a fraction along `p → q`.
+fn crossing(p: [f64; 2], q: [f64; 2], s: Seg) -> Option<f64> {
+    let (d, e) = ([q[0] - p[0], q[1] - p[1]], [s[1][0] - s[0][0], s[1][1] - s[0][1]]);
+    let den = d[0] * e[1] - d[1] * e[0];
+    if den == 0.0 {
+        return None;
+    }
+    let w = [s[0][0] - p[0], s[0][1] - p[1]];
+    let (t, u) = ((w[0] * e[1] - w[1] * e[0]) / den, (w[0] * d[1] - w[1] * d[0]) / den);
+    ((0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)).then_some(t)
 }
 
 impl Surface for TinSurface {
