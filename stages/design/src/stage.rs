@@ -507,6 +507,7 @@ pub fn design(
                 lying: None,
             };
             let too_tall = size_mm[2] > p.max_height_mm;
+            let mut not_shelled = None;
             if piece.layer == 0 && (p.pillars.enabled || too_tall) && problem.is_none() {
                 let job = ShellJob {
                     tin: &tin,
@@ -521,7 +522,7 @@ pub fn design(
                     side_mm: p.pillars.size_mm.max(size_mm[2] * PILLAR_SLENDERNESS),
                 };
                 match shelled(&d, &job, p.labels.as_ref()) {
-                    Ok(mut pieces) => {
+                    Ok(pieces) => {
                         for pillar in &pieces[1..] {
                             not_engraved.push(SkippedPiece {
                                 code: pillar.code.clone(),
@@ -538,22 +539,17 @@ pub fn design(
                                 reason: "no room for the code between the pillar sockets under the shell".into(),
                             });
                         }
-                        let checked = pieces.drain(..).map(|d| (d, None)).collect();
-                        return Ok(Built { pieces: checked, slivers, not_engraved, not_shelled: None });
+                        let pieces = pieces.into_iter().map(|d| (d, None)).collect();
+                        return Ok(Built { pieces, slivers, not_engraved, not_shelled: None });
                     }
-                    Err((low, why)) => {
-                        let not_shelled = (too_tall || !low).then_some(why);
-                        if let Some(n) = label_note {
-                            not_engraved.push(SkippedPiece { code: d.code.clone(), reason: n });
-                        }
-                        return Ok(Built { pieces: vec![(d, problem)], slivers, not_engraved, not_shelled });
-                    }
+                    // Too low to be worth a shell is the usual case: said only if it had to be one.
+                    Err((low, why)) => not_shelled = (too_tall || !low).then_some(why),
                 }
             }
             if let Some(n) = label_note {
                 not_engraved.push(SkippedPiece { code: d.code.clone(), reason: n });
             }
-            Ok(Built { pieces: vec![(d, problem)], slivers, not_engraved, not_shelled: None })
+            Ok(Built { pieces: vec![(d, problem)], slivers, not_engraved, not_shelled })
         })
         .collect();
     let mut summary = DesignSummary::default();
