@@ -323,16 +323,13 @@ pub(crate) fn build(
     };
     // The code is a nicety: if its plate spoils the shell (or hangs too low), leave it off.
     let mut code = code;
-    let (shell, lo) = match shell_with(&bosses) {
-        Ok((s, lo)) if code.is_none() || lo >= job.floor_mm => (s, lo),
-        _ if code.is_some() => {
-            bosses.pop();
-            code = None;
-            shell_with(&bosses)?
-        }
-        Err(e) => return Err(e),
-        Ok(x) => x,
-    };
+    let mut built = shell_with(&bosses);
+    if code.is_some() && !matches!(&built, Ok((_, lo)) if *lo >= job.floor_mm) {
+        bosses.pop();
+        code = None;
+        built = shell_with(&bosses);
+    }
+    let (shell, lo) = built?;
     let hi = shell.vertices.iter().map(|v| v[2]).fold(f64::NEG_INFINITY, f64::max);
     if lo < job.floor_mm {
         return Err((
