@@ -19,6 +19,10 @@ pub enum Error {
     /// Anything else.
     #[error("{0}")]
     Internal(String),
+    /// Everything that could be built was written, but pieces are missing
+    /// (exit 3).
+    #[error("{0}")]
+    Incomplete(String),
 }
 
 impl Error {
@@ -27,6 +31,7 @@ impl Error {
         match self {
             Error::Input(_) => 2,
             Error::Internal(_) => 1,
+            Error::Incomplete(_) => 3,
         }
     }
 }
@@ -158,6 +163,7 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
         pieces,
         sessions,
         unplaced: packed.unplaced.clone(),
+        removed: removed(seg, designed),
         totals: crate::report::Totals {
             pieces: sm.pieces,
             sessions: sm.sessions,
@@ -171,6 +177,43 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
     let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Internal(e.to_string()))?;
     write("report.json", json.as_bytes())?;
     Ok((report, out))
+}
+
+/// What each layer lost on purpose, from the segment and design summaries.
+fn removed(seg: &landscaper_segment::SegmentOutput, d: &landscaper_design::Designed) -> Vec<crate::report::Removed> {
+    let layer_of = |code: &str| seg.segmented.pieces.iter().find(|p| p.code == code).map(|p| p.layer);
+    seg.segmented
+        .layers
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(i, l)| crate::report::Removed {
+            layer: l.name.clone(),
+            thin_parts: l.thin_parts,
+            thin_mm2: l.thin_mm2,
+            small_features: l.dropped_components,
+            crumb_pieces: d.summary.skipped.iter().filter(|s| layer_of(&s.code) == Some(i)).count(),
+            crumb_islands: d.summary.crumbs_per_layer.get(&l.name).map_or(0, |c| c.0),
+            crumb_mm2: d.summary.crumbs_per_layer.get(&l.name).map_or(0.0, |c| c.1),
+        })
+        .collect()
+}
+
+/// The error for a build that left pieces out: each of them, why, and what
+/// to do; `None` if it is complete.
+pub fn incomplete(report: &Report) -> Option<Error> {
+    if report.unplaced.is_empty() {
+        return None;
+    }
+    let mut m = format!(
+        "the build is incomplete: {} piece(s) could not be made printable and are in no print session \
+         (everything else is written; pass --allow-incomplete to accept this with exit 0):",
+        report.unplaced.len()
+    );
+    for u in &report.unplaced {
+        m.push_str(&format!("\n  {}: {}", u.code, u.reason));
+    }
+    Some(Error::Incomplete(m))
 }
 
 /// Removes the files in `dir` ending in one of `exts` that are not in `keep`
@@ -241,14 +284,14 @@ fn write_sessions(
     write("assembly.png", &png)?;
     tracing::debug!(seconds = t.elapsed().as_secs_f64(), "wrote assembly.png");
     let t = std::time::Instant::now();
-    if !d.pieces.is_empty() {
-        let preview =
-            landscaper_pack::preview_png(d, landscaper_pack::PREVIEW_PX).map_err(|e| Error::Internal(e.to_string()))?;
+    let broken: std::collections::BTreeSet<&str> = d.summary.not_manifold.iter().map(|s| s.code.as_str()).collect();
+    let written: Vec<&landscaper_design::DesignedPiece> =
+        d.pieces.iter().filter(|p| !broken.contains(p.code.as_str())).collect();
+    if !written.is_empty() {
+        let preview = landscaper_pack::preview_png(&written, landscaper_pack::PREVIEW_PX)
+            .map_err(|e| Error::Internal(e.to_string()))?;
         write("preview.png", &preview)?;
         tracing::debug!(seconds = t.elapsed().as_secs_f64(), "wrote preview.png");
-    }
-    for u in &packed.unplaced {
-        tracing::warn!("piece {} is in no print session: {}", u.code, u.reason);
     }
     Ok(records)
 }

@@ -40,6 +40,10 @@ enum Cmd {
         /// Also write OUT/debug/<stage>.geojson.
         #[arg(long)]
         debug_geojson: bool,
+        /// Exit 0 even if pieces could not be made printable (they are
+        /// listed on stderr and in report.json either way).
+        #[arg(long)]
+        allow_incomplete: bool,
     },
     /// Build a complete model of an embedded synthetic valley (no files
     /// needed): its inputs go to OUT/input/, the model to OUT.
@@ -104,6 +108,19 @@ fn main() -> ExitCode {
     }
 }
 
+/// Exit 3 for a build that left pieces out, unless that is allowed (then
+/// the pieces are still listed).
+fn finish(report: &landscaper::report::Report, allow_incomplete: bool) -> Result<(), Error> {
+    match landscaper::build::incomplete(report) {
+        Some(e) if allow_incomplete => {
+            eprintln!("warning: {e}");
+            Ok(())
+        }
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
 fn init_logging(verbose: u8, quiet: bool) {
     // Debug output is ours only: the geometry crates log every step of their
     // algorithms at debug level.
@@ -124,7 +141,7 @@ fn init_logging(verbose: u8, quiet: bool) {
 
 fn run(cli: Cli) -> Result<(), Error> {
     match cli.cmd {
-        Cmd::Build { config, out, cache_dir, no_cache, debug_geojson } => {
+        Cmd::Build { config, out, cache_dir, no_cache, debug_geojson, allow_incomplete } => {
             let cfg = Config::load(&config)?;
             let opts = BuildOptions { out, cache_dir, no_cache, debug_geojson, quiet: cli.quiet };
             let (report, out) = landscaper::build(&cfg, &opts)?;
@@ -132,7 +149,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 print!("{}", report.table());
                 println!("wrote {}", out.join("report.json").display());
             }
-            Ok(())
+            finish(&report, allow_incomplete)
         }
         Cmd::Demo { out, cache_dir, no_cache } => {
             let out = out.unwrap_or_else(|| PathBuf::from("out").join("demo"));
@@ -146,7 +163,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                 print!("{}", report.table());
                 println!("wrote {} (inputs: {})", out.join("report.json").display(), config.display());
             }
-            Ok(())
+            finish(&report, false)
         }
         Cmd::Check { config } => {
             let cfg = Config::load(&config)?;

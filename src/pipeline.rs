@@ -3,11 +3,11 @@
 //!
 //! | stage  | reads from the config                                  | inputs |
 //! |--------|--------------------------------------------------------|--------|
-//! | ingest | region, crs, scale, vertical exaggeration, base, class selection and path widths | DEM and OSM file contents |
+//! | ingest | region, crs, scale, vertical exaggeration, base, class selection, path widths, minimum printed widths and clearances (`fit_offset_mm`: paths are widened to the width plus the clearance) | DEM and OSM file contents |
 //! | triangulate | `triangulation` (max error, max edge) | ingest |
 //! | mark | `priorities` (as class indices), `min_overlap_mm2` | ingest, triangulate |
-//! | segment | `printer.bed`, `printer.margin_mm`, `segmentation` | ingest, triangulate, mark |
-//! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent; printer height and bed; `labels` | ingest, triangulate, segment |
+//! | segment | `printer.bed`, `printer.margin_mm`, `segmentation`, per class the minimum printed width plus the clearance | ingest, triangulate, mark |
+//! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent, clearance, minimum width; `segmentation.min_printable_volume_mm3`; printer height and bed; `labels`; `pillars` | ingest, triangulate, segment |
 //! | pack | `printer` (bed, margin, height), `pack` (spacing, rotations, estimate) | design |
 
 use landscaper_design::{DesignError, DesignParams, Designed, LayerStyle};
@@ -90,6 +90,8 @@ pub fn design_params(cfg: &Config) -> DesignParams {
             color: rgb(&c.color),
             thickness_mm: c.layer_thickness_mm,
             indent_mm: c.indent_mm,
+            clearance_mm: c.fit_offset_mm,
+            min_width_mm: c.min_printed_width_mm,
         });
     }
     let bed = match cfg.printer.bed {
@@ -98,6 +100,7 @@ pub fn design_params(cfg: &Config) -> DesignParams {
     };
     DesignParams {
         fit_offset_mm: cfg.fit_offset_mm,
+        min_volume_mm3: cfg.segmentation.min_printable_volume_mm3,
         styles,
         max_height_mm: cfg.printer.max_height_mm,
         bed,
@@ -144,6 +147,11 @@ pub fn segment_params(cfg: &Config) -> SegParams {
         translations: cfg.segmentation.translations,
         min_piece_area_mm2: cfg.segmentation.min_piece_area_mm2,
         min_printable_area_mm2: cfg.segmentation.min_printable_area_mm2,
+        min_width_mm: cfg
+            .features
+            .iter()
+            .map(|c| (c.name.clone(), [c.min_printed_width_mm, c.clearance_mm(cfg.fit_offset_mm)]))
+            .collect(),
     }
 }
 
@@ -223,7 +231,7 @@ impl Pipeline {
         );
         let class_index = |name: &String| cfg.features.iter().position(|c| &c.name == name).expect("validated") as u16;
         let mp = MarkParams {
-            priorities: cfg.priorities.iter().map(class_index).collect(),
+            priorities: cfg.effective_priorities().iter().map(class_index).collect(),
             min_overlap_mm2: cfg.min_overlap_mm2,
         };
         let mark = dag.add(

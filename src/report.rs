@@ -20,10 +20,42 @@ pub struct Report {
     pub pieces: Vec<PieceRecord>,
     /// The print sessions, one material each.
     pub sessions: Vec<SessionRecord>,
-    /// Pieces in no session, and why.
+    /// Pieces in no session, and why: with any, the build is incomplete
+    /// (exit 3 unless `--allow-incomplete`).
     pub unplaced: Vec<landscaper_pack::Unplaced>,
+    /// What was left out on purpose, per layer: too thin, too small, crumbs.
+    pub removed: Vec<Removed>,
     /// Sums over the sessions.
     pub totals: Totals,
+}
+
+/// What a layer lost on purpose (not a failure: the build says so and
+/// exits 0).
+#[derive(Debug, Default, Serialize)]
+pub struct Removed {
+    /// The layer.
+    pub layer: String,
+    /// Parts narrower than the layer's minimum printed width plus its
+    /// clearance (necks, slivers), and their area (mm²).
+    pub thin_parts: usize,
+    /// See `thin_parts`.
+    pub thin_mm2: f64,
+    /// Features smaller than `segmentation.min_printable_area_mm2`.
+    pub small_features: usize,
+    /// Whole pieces that were crumbs (nothing printable left after the
+    /// offset), islands of kept pieces dropped as crumbs, and the area
+    /// (mm², before the offset) of all of them.
+    pub crumb_pieces: usize,
+    /// See `crumb_pieces`.
+    pub crumb_islands: usize,
+    /// See `crumb_pieces`.
+    pub crumb_mm2: f64,
+}
+
+impl Removed {
+    fn is_empty(&self) -> bool {
+        self.thin_parts + self.small_features + self.crumb_pieces + self.crumb_islands == 0
+    }
 }
 
 /// A print session in `report.json`.
@@ -116,6 +148,28 @@ impl Report {
             }
             s.push_str(&format!("{:<12} {:<5} {:<13} {:>9.3}  {}\n", r.name, cache, &r.key[..12], r.seconds, summary));
         }
+        let t = &self.totals;
+        s.push_str(&format!(
+            "model: {} pieces in {} print sessions, {:.2} kg of filament, {:.1} h of printing\n",
+            t.pieces,
+            t.sessions,
+            t.filament_g / 1000.0,
+            t.print_minutes / 60.0
+        ));
+        for r in self.removed.iter().filter(|r| !r.is_empty()) {
+            s.push_str(&format!(
+                "left out of {}: {} thin part(s) ({:.1} mm²), {} small feature(s), {} crumb piece(s) and {} crumb \
+                 island(s) ({:.1} mm²)\n",
+                r.layer, r.thin_parts, r.thin_mm2, r.small_features, r.crumb_pieces, r.crumb_islands, r.crumb_mm2
+            ));
+        }
+        if !self.unplaced.is_empty() {
+            s.push_str(&format!("INCOMPLETE: {} piece(s) in no print session (see stderr):", self.unplaced.len()));
+            for u in &self.unplaced {
+                s.push_str(&format!(" {}", u.code));
+            }
+            s.push('\n');
+        }
         if let Some(sh) = &self.totals.shells {
             s.push_str(&format!(
                 "shells on pillars: {} shells, {} pillars: {:.0} g and {:.1} h of printing, against {:.0} g and \
@@ -130,6 +184,9 @@ impl Report {
                 (sh.solid_minutes - sh.shelled_minutes) / 60.0
             ));
         }
+        s.push_str(
+            "open first: preview.png (the model), assembly.png (where each piece goes), sessions/ (the plates)\n",
+        );
         s
     }
 }

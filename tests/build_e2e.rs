@@ -203,10 +203,42 @@ fn changing_one_parameter_reruns_only_the_stages_below_it() {
     // Ingest reads the scale; everything is below it.
     let scale = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.3,"#;
     assert_eq!(run(scale), hits(0));
-    // The fit offset is read by design alone: design and pack rerun, everything above them hits.
+    // The fit offset is read by ingest too (paths are widened to the printed
+    // minimum plus the clearance): everything reruns.
     let offset = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5,"#;
-    assert_eq!(run(offset), hits(4));
+    assert_eq!(run(offset), hits(0));
+    // The engraved codes are read by design alone: design and pack rerun, everything above them hits.
+    let labels = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "labels": { "depth_mm": 0.4 },"#;
+    assert_eq!(run(labels), hits(4));
     // The packing spacing is read by pack alone.
-    let spacing = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "pack": { "spacing_mm": 4 },"#;
+    let spacing = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "labels": { "depth_mm": 0.4 }, "pack": { "spacing_mm": 4 },"#;
     assert_eq!(run(spacing), hits(5));
+}
+
+/// A build that cannot make every piece printable writes what it can, lists
+/// the missing pieces with the reason, and exits 3; `--allow-incomplete`
+/// accepts that with exit 0.
+#[test]
+fn a_build_that_leaves_pieces_out_exits_3() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = landscaper::demo::write_inputs(&dir.path().join("input")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&cfg).unwrap()).unwrap();
+    // A printer 4 mm high: the base pieces are taller and too rugged for shells.
+    v["printer"] = serde_json::json!({ "max_height_mm": 4.0 });
+    std::fs::write(&cfg, serde_json::to_string(&v).unwrap()).unwrap();
+    let (out, cache) = (dir.path().join("out"), dir.path().join("cache"));
+    let o = build(&cfg, &out, &cache, &[]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(err.contains("incomplete") && err.contains("mm tall") && err.contains("--allow-incomplete"), "{err}");
+    let r = report(&out);
+    let unplaced = r["unplaced"].as_array().unwrap();
+    assert!(!unplaced.is_empty());
+    for u in unplaced {
+        assert!(err.contains(u["code"].as_str().unwrap()), "{} is named: {err}", u["code"]);
+    }
+    assert!(out.join("preview.png").exists() && out.join("model.3mf").exists());
+    let o = build(&cfg, &out, &cache, &["--allow-incomplete"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("incomplete"));
 }

@@ -94,3 +94,19 @@ fn schema_is_json_schema_of_the_config() {
     }
     assert_eq!(v["additionalProperties"], serde_json::json!(false));
 }
+
+#[test]
+fn clearances_and_widths_out_of_range() {
+    let text = OK.replace("\"inputs\"", "\"fit_offset_mm\": 3, \"inputs\"");
+    fails_with(&text, "check", &["fit_offset_mm", "total clearance", "coupon"]);
+    let class = |extra: &str| {
+        OK.replace(
+            "\"inputs\"",
+            &format!(r#""features": [{{ "name": "roads", "kind": "path", "tags": ["highway"], {extra} }}], "inputs""#),
+        )
+    };
+    fails_with(&class(r#""min_printed_width_mm": 0.3"#), "check", &["features[0]", "min_printed_width_mm", "0.5"]);
+    fails_with(&class(r#""fit_offset_mm": -0.1"#), "check", &["features[0]", "fit_offset_mm"]);
+    // The bed width of earlier versions is gone: its meaning changed.
+    fails_with(&class(r#""min_width_mm": 1.2"#), "check", &["unknown field `min_width_mm`", "min_printed_width_mm"]);
+}

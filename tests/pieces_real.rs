@@ -26,6 +26,10 @@ use landscaper_segment::SegmentOutput;
 /// 1 µm: the tolerance of every dimension.
 const UM: f64 = 1e-3;
 
+/// How much farther in than half the clearance a piece edge may lie (mm):
+/// the polygonised arcs and the shrink that opens a pinch.
+const TOLERANCE_MM: f64 = 0.02;
+
 fn rings(mp: &MultiPolygon<f64>) -> impl Iterator<Item = &geo_types::LineString<f64>> {
     mp.0.iter().flat_map(|p| std::iter::once(p.exterior()).chain(p.interiors()))
 }
@@ -89,6 +93,8 @@ fn check_config(cfg: Config, slice: Slice) {
     // Every piece is written, and every file passes every checker.
     let bad: Vec<_> = report.pieces.iter().filter(|p| p.problem.is_some() || p.file.is_none()).collect();
     assert!(bad.is_empty(), "pieces not written: {bad:?}");
+    assert!(report.unplaced.is_empty(), "pieces in no session: {:?}", report.unplaced);
+    assert!(landscaper::build::incomplete(&report).is_none());
     let files: Vec<PathBuf> = report.pieces.iter().map(|p| out.join(p.file.as_ref().unwrap())).collect();
     let max = [cfg.printer.max_height_mm; 3];
     let diag = 200f64.hypot(250.0);
@@ -156,6 +162,21 @@ fn check_config(cfg: Config, slice: Slice) {
                 assert!(o < 1e-6, "{} and {} overlap by {o} mm²", pieces[i].code, pieces[j].code);
             }
         }
+        // Every layer piece prints at least its minimum width: an opening
+        // at (width − 0.02 mm) / 2 takes at most 1 % of it, its rounded
+        // convex corners aside.
+        if let Some(class) = cfg.features.iter().find(|c| c.name == layer.name) {
+            for piece in &pieces {
+                let thin = landscaper_model::width::thin_parts(&piece.footprint, class.min_printed_width_mm);
+                let (t, a) = (thin.unsigned_area(), piece.footprint.unsigned_area());
+                assert!(
+                    t <= 0.01 * a,
+                    "{}: {t:.3} of {a:.3} mm² narrower than {} mm",
+                    piece.code,
+                    class.min_printed_width_mm
+                );
+            }
+        }
         let bed = SegGrid::new(if li == 0 { segs(&MultiPolygon(vec![region.clone()])) } else { segs(&layer.area) });
         for (i, piece) in pieces.iter().enumerate() {
             if li > 0 {
@@ -170,12 +191,17 @@ fn check_config(cfg: Config, slice: Slice) {
                     if li == 0 && wall < UM {
                         continue; // on the region's outer boundary
                     }
-                    let clearance = if li == 0 { f64::INFINITY } else { wall };
-                    let clearance = clearance.min(owned.others(q, i, off + 1.0, &mut scratch));
-                    assert!(clearance >= off - UM, "{} at {q:?}: clearance {clearance} < {off}", piece.code);
+                    // Each side gives up half the clearance: a piece edge is
+                    // half of it inside the outline (its bed wall half of it
+                    // outside, checked in the design tests), and the whole
+                    // of it away from its neighbours of the same layer.
+                    let wall = if li == 0 { f64::INFINITY } else { wall };
+                    let edge = wall.min(owned.others(q, i, off + 1.0, &mut scratch) / 2.0);
+                    let half = off / 2.0;
+                    assert!(edge >= half - UM, "{} at {q:?}: {edge} mm inside, not {half}", piece.code);
                     assert!(
-                        clearance <= off + slack || clearance == f64::INFINITY,
-                        "{} at {q:?}: clearance {clearance} > {off}",
+                        edge <= half + TOLERANCE_MM + slack || edge == f64::INFINITY,
+                        "{} at {q:?}: {edge} mm inside, not {half}",
                         piece.code
                     );
                     measured += 1;
@@ -336,6 +362,24 @@ fn andorra_pieces_print_and_fit() {
         return;
     }
     check_region(&root().join("configs/andorra.json"), Slice::All);
+}
+
+/// The whole SRTM tile's Andorra at 1:50000 with every feature class: a
+/// non-manifold bed cut once left a base piece out (exit 0); now every piece
+/// is written and in a session, and nothing is lost silently.
+#[test]
+fn andorra_at_1_50000_builds_every_piece() {
+    let (Some(hgt), Some(pbf)) = (shared_data("andorra/N42E001.hgt"), shared_data("andorra/andorra.osm.pbf")) else {
+        return;
+    };
+    let text = format!(
+        r#"{{ "name": "andorra50", "region": {{ "bbox": [1.45, 42.45, 1.70, 42.62] }}, "scale": 50000,
+             "inputs": {{ "dem": [{:?}], "osm": [{:?}] }} }}"#,
+        hgt.display().to_string(),
+        pbf.display().to_string()
+    );
+    let cfg = Config::parse(&text, Path::new("andorra50.json")).unwrap();
+    check_config(cfg, Slice::None);
 }
 
 #[test]

@@ -51,6 +51,7 @@ fn main() {
     );
     let p = DesignParams {
         fit_offset_mm: 0.4,
+        min_volume_mm3: 0.5,
         styles: vec![
             LayerStyle::new("base", "PLA white", [240, 240, 240]),
             LayerStyle::new("water", "PLA blue", [40, 90, 200]),

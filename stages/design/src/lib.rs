@@ -16,6 +16,7 @@
 //! * [`check`]: the project's mesh checker, run on every output piece.
 //! * [`stl`] and [`threemf`]: the output formats.
 
+pub mod beds;
 pub mod check;
 pub mod cut;
 pub mod engrave;
@@ -23,6 +24,7 @@ pub mod font;
 pub mod footprint;
 pub mod measure;
 pub mod offset;
+mod piece;
 mod pinch;
 pub mod planar;
 pub mod seggrid;
@@ -35,6 +37,7 @@ pub mod threemf;
 pub mod tin;
 pub mod weld;
 
+pub use beds::{Bed, Beds};
 pub use check::{check, MeshReport};
 pub use measure::{measure, Measures};
 pub use shell::PillarParams;
@@ -43,7 +46,7 @@ pub use stage::{
     design, DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, PieceKind, Replaced, SkippedPiece,
     PILLAR_LAYER, VERSION,
 };
-pub use stepped::{extrude_base, extrude_stepped, Bed, Under};
+pub use stepped::{extrude_base, extrude_stepped, Under};
 pub use tin::TinSurface;
 
 /// Why a solid could not be built.

@@ -45,17 +45,24 @@ pub fn shrink(mp: &MultiPolygon<f64>, d: f64) -> MultiPolygon<f64> {
     mp.buffer_with_style(clearance_style(-d))
 }
 
-/// The footprint of a layer piece: the piece shrunk by half the fit offset,
-/// intersected with its whole layer shrunk by the fit offset (`layer_shrunk`),
-/// so the clearance to the bed wall and to each neighbour is `fit_offset` in
-/// total. Returns the footprint and the number of slivers dropped.
-pub fn layer_footprint(
-    piece: &MultiPolygon<f64>,
-    layer_shrunk: &MultiPolygon<f64>,
-    fit_offset: f64,
-) -> (MultiPolygon<f64>, usize) {
-    let own = shrink(piece, fit_offset / 2.0);
-    drop_slivers(own.intersection(layer_shrunk))
+/// Grows `mp` by `d` mm (round joins that circumscribe the true circle):
+/// every point within `d` of `mp` is in the result.
+pub fn grow(mp: &MultiPolygon<f64>, d: f64) -> MultiPolygon<f64> {
+    if d <= 0.0 || mp.0.is_empty() {
+        return mp.clone();
+    }
+    mp.buffer_with_style(clearance_style(d))
+}
+
+/// The footprint of a layer piece with total clearance `clearance`: the
+/// piece shrunk by half of it all round, from its layer's outline, from its
+/// cuts to the pieces next to it and from the boundaries it shares with
+/// other layers. Its bed reaches the other half beyond the layer's outline
+/// ([`crate::beds`]), and each neighbour gives up its own half, so whatever
+/// the piece meets is `clearance` away. Returns the footprint and the
+/// number of slivers dropped.
+pub fn layer_footprint(piece: &MultiPolygon<f64>, clearance: f64) -> (MultiPolygon<f64>, usize) {
+    drop_slivers(shrink(piece, clearance / 2.0))
 }
 
 /// The parts of the boundary of `piece` that are not on the boundary of

@@ -6,7 +6,8 @@
 //! underside is the terrain lowered by the deepest indent plus the shell
 //! thickness. Under each pillar the underside carries a *boss*: a square
 //! ring hanging down by the socket depth, its hole the socket the pillar's
-//! head fits into with the fit offset as clearance all round. A pillar is a
+//! head fits into with half the fit offset as clearance on every side (the
+//! fit offset is the total play, as everywhere). A pillar is a
 //! prism from z = 0 up to the underside itself ([`crate::extrude`]), so its
 //! head bears on the socket's ceiling wherever it stands. The code goes onto
 //! a plate hanging down from the underside with the letters cut through it.
@@ -22,11 +23,12 @@ use geo::{Area, BoundingRect, Contains, ConvexHull};
 use geo_types::{Coord, LineString, MultiPoint, MultiPolygon, Point, Polygon};
 use serde::{Deserialize, Serialize};
 
+use crate::beds::Beds;
 use crate::engrave::{outline_segments, place, Bottom, LabelParams};
 use crate::planar::Planar;
 use crate::seggrid::Seg;
 use crate::solid::{extrude, ExtrudeOptions, Flat, Offset, Solid, Surface};
-use crate::stepped::{extrude_base, Bed, Under};
+use crate::stepped::{extrude_base, Under};
 use crate::tin::TinSurface;
 use crate::DesignError;
 
@@ -202,12 +204,13 @@ pub(crate) struct ShellJob<'a> {
     /// The terrain.
     pub tin: &'a TinSurface,
     /// The beds of the feature layers.
-    pub beds: &'a [Bed<'a>],
+    pub beds: &'a Beds<'a>,
     /// The thinnest anything may be (mm).
     pub min_thickness_mm: f64,
     /// The deepest indent of any layer (mm).
     pub max_indent_mm: f64,
-    /// The clearance between a pillar and its socket (mm).
+    /// The total play between a pillar and its socket (mm): half of it on
+    /// each side.
     pub fit_offset_mm: f64,
     /// The shell and pillar parameters.
     pub params: &'a PillarParams,
@@ -276,7 +279,7 @@ pub(crate) fn build(
             ),
         ));
     }
-    let half = job.side_mm / 2.0 + job.fit_offset_mm + p.wall_mm;
+    let half = job.side_mm / 2.0 + job.fit_offset_mm / 2.0 + p.wall_mm;
     // A socket hangs down from the underside: only where it stays above the floor.
     let high = |c: [f64; 2]| job.tin.lowest_in(&square(c, half)) - under_mm - p.socket_depth_mm >= job.floor_mm;
     let centres = layout(poly, half, p.spacing_mm, high);
@@ -301,7 +304,7 @@ pub(crate) fn build(
         let grow = lp.stroke_mm.min(lp.margin_mm / 2.0);
         place(code, &room, lp).ok().map(|l| (plate(&l.letters, grow), l, lp.depth_mm))
     });
-    let socket = job.side_mm / 2.0 + job.fit_offset_mm;
+    let socket = job.side_mm / 2.0 + job.fit_offset_mm / 2.0;
     let mut bosses: Vec<Boss> = centres
         .iter()
         .map(|&c| Boss {

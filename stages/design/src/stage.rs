@@ -3,32 +3,26 @@
 
 use std::collections::BTreeMap;
 
-use geo::Area;
+use geo::{Area, BooleanOps};
 use geo_types::{MultiPolygon, Polygon};
 use landscaper_model::{ProgressSink, Terrain};
-use landscaper_segment::SegmentOutput;
+use landscaper_segment::{Piece, SegmentOutput};
 use landscaper_triangulate::Triangulated;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::engrave::{place, Label, LabelParams};
-use crate::measure::{measure, Measures};
-use crate::offset::{base_footprint, layer_footprint, shrink};
-use crate::shell::{PillarParams, ShellJob};
-use crate::solid::{extrude_with_pockets, ExtrudeOptions, Offset, Solid};
-use crate::stepped::{extrude_stepped_labelled, Bed};
+use crate::beds::{Bed, Beds};
+use crate::engrave::LabelParams;
+use crate::measure::Measures;
+use crate::offset::{base_footprint, layer_footprint};
+use crate::piece::{build, Built, Ctx};
+use crate::shell::PillarParams;
+use crate::solid::Solid;
 use crate::tin::TinSurface;
 use crate::DesignError;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 9;
-
-/// A print layer (mm), the unit of the engraving depth of thin pieces.
-const LAYER_MM: f64 = 0.2;
-
-/// How far a footprint island whose boundary touches itself is shrunk, in
-/// turn, so that the pinch opens (mm): each far below print resolution.
-const PINCH_SHRINK_MM: [f64; 3] = [0.002, 0.01, 0.04];
+pub const VERSION: u32 = 11;
 
 /// How one layer is printed and built.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -43,21 +37,41 @@ pub struct LayerStyle {
     pub thickness_mm: f64,
     /// Depth of the layer's bed in the base (mm); unused for the base.
     pub indent_mm: f64,
+    /// The layer's own total clearance (mm), instead of the model's
+    /// `fit_offset_mm`; unused for the base.
+    pub clearance_mm: Option<f64>,
+    /// The narrowest the layer's pieces print (mm): islands of a footprint
+    /// smaller than a square of this side are crumbs; unused for the base.
+    pub min_width_mm: f64,
 }
 
 impl LayerStyle {
-    /// A style with the default thickness (1 mm) and indent (0.6 mm).
+    /// A style with the default thickness (1 mm), indent (0.6 mm), the
+    /// model's clearance and a 0.8 mm minimum width.
     pub fn new(name: &str, material: &str, color: [u8; 3]) -> LayerStyle {
-        LayerStyle { name: name.into(), material: material.into(), color, thickness_mm: 1.0, indent_mm: 0.6 }
+        LayerStyle {
+            name: name.into(),
+            material: material.into(),
+            color,
+            thickness_mm: 1.0,
+            indent_mm: 0.6,
+            clearance_mm: None,
+            min_width_mm: 0.8,
+        }
     }
 }
 
 /// Parameters of the design stage.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DesignParams {
-    /// Total clearance (mm) between a layer piece and its bed wall, and
-    /// between two neighbouring pieces of one layer (each side gives half).
+    /// Total clearance (mm) between two things that meet: a layer piece and
+    /// its bed wall, two neighbouring pieces, two base pieces at a cut, a
+    /// pillar and its socket. Each of the two gives up half. A layer's own
+    /// [`LayerStyle::clearance_mm`] replaces it for that layer's pieces and beds.
     pub fit_offset_mm: f64,
+    /// Footprint islands of layer pieces with less volume than this (mm³)
+    /// are crumbs: removed with their beds and counted.
+    pub min_volume_mm3: f64,
     /// Styles by layer name; every layer of the segment output needs one.
     pub styles: Vec<LayerStyle>,
     /// The printer's maximum height (mm): taller pieces are reported.
@@ -152,18 +166,6 @@ impl DesignedPiece {
     }
 }
 
-/// `s` (a pillar) turned about the y axis to lie on its +x face: (x, y, z)
-/// → (z, y, x_max − x), a proper rotation, so the orientation of the
-/// triangles is kept.
-fn lie_down(s: &Solid) -> Lying {
-    let face = s.vertices.iter().map(|v| v[0]).fold(f64::NEG_INFINITY, f64::max);
-    let vertices: Vec<[f64; 3]> = s.vertices.iter().map(|v| [v[2], v[1], face - v[0]]).collect();
-    let shadow = geo::ConvexHull::convex_hull(&geo_types::MultiPoint::from(
-        vertices.iter().map(|v| geo_types::Point::new(v[0], v[1])).collect::<Vec<_>>(),
-    ));
-    Lying { solid: Solid { vertices, triangles: s.triangles.clone() }, footprint: MultiPolygon(vec![shadow]) }
-}
-
 /// A piece left out, and why.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SkippedPiece {
@@ -182,8 +184,12 @@ pub struct DesignSummary {
     pub triangles: usize,
     /// Volume (mm³) per material.
     pub volume_per_material: BTreeMap<String, f64>,
-    /// Pieces left out (nothing left after the offset).
+    /// Pieces left out on purpose: crumbs (nothing printable left after the
+    /// offset); their beds are not cut.
     pub skipped: Vec<SkippedPiece>,
+    /// Per layer: islands of kept pieces dropped as crumbs, and the area
+    /// (mm², before the offset) of all crumbs, whole pieces included.
+    pub crumbs_per_layer: BTreeMap<String, (usize, f64)>,
     /// Footprint slivers (< 0.01 mm²) dropped after offsetting.
     pub slivers_dropped: usize,
     /// Codes of pieces taller than the printer's maximum height.
@@ -217,118 +223,91 @@ pub struct Designed {
     pub summary: DesignSummary,
 }
 
-/// The pillars' side is at least this fraction of the piece's height.
-const PILLAR_SLENDERNESS: f64 = 1.0 / 20.0;
-
-/// A shell's lowest point (its sockets' bottoms) is at least this high (mm).
-const SHELL_FLOOR_MM: f64 = 1.0;
-
-/// What one segment piece became.
-#[derive(Default)]
-struct Built {
-    /// Its pieces (one, or a shell and its pillars; none if nothing was
-    /// left after the offset), each with its mesh problem if it has one.
-    pieces: Vec<(DesignedPiece, Option<String>)>,
-    /// Slivers dropped after offsetting.
-    slivers: usize,
-    /// Pieces whose code is not engraved, and why.
-    not_engraved: Vec<SkippedPiece>,
-    /// Why it was to be a shell but is not.
-    not_shelled: Option<String>,
-}
-
-/// Welds what a print file cannot tell apart (it stores single precision),
-/// rounds to what it stores, and checks exactly that: the solid, the
-/// checker's report, and the mesh problem if there is one.
-fn finish(solid: Solid) -> (Solid, crate::MeshReport, Option<String>) {
-    let mut solid = crate::weld::weld(&solid, crate::weld::WELD_MM);
-    for v in &mut solid.vertices {
-        *v = v.map(|c| c as f32 as f64);
+impl LayerStyle {
+    /// The layer's total clearance (mm) in a model whose own is `global`.
+    pub fn clearance(&self, global: f64) -> f64 {
+        self.clearance_mm.unwrap_or(global)
     }
-    let r = crate::check::check(&solid);
-    let closed = r.boundary_edges + r.non_manifold_edges + r.inconsistent_edges + r.degenerate_triangles == 0;
-    let problem = (!closed).then(|| {
-        format!(
-            "{} boundary, {} non-manifold, {} inconsistent edges, {} degenerate triangles",
-            r.boundary_edges, r.non_manifold_edges, r.inconsistent_edges, r.degenerate_triangles
-        )
-    });
-    (solid, r, problem)
 }
 
-/// The solid base piece `d` as a shell on pillars: the shell (with its code
-/// on a plate where it fits, if `labels`) first, then its pillars.
-/// `Err((too low, why))` if it cannot be, every piece closed and manifold.
-fn shelled(
-    d: &DesignedPiece,
-    job: &ShellJob,
-    labels: Option<&LabelParams>,
-) -> Result<Vec<DesignedPiece>, (bool, String)> {
-    let mut shell = Solid { vertices: Vec::new(), triangles: Vec::new() };
-    let mut feet = Vec::new();
-    let mut label_mm = None;
-    // The code goes under the largest island.
-    let largest = d
-        .footprint
-        .0
+/// The style of every segment layer, checked.
+fn styles<'a>(seg: &SegmentOutput, p: &'a DesignParams) -> Result<Vec<&'a LayerStyle>, DesignError> {
+    if !(p.fit_offset_mm >= 0.0 && p.fit_offset_mm.is_finite()) {
+        return Err(DesignError::BadParams(format!("fit_offset_mm must be ≥ 0, not {}", p.fit_offset_mm)));
+    }
+    let styles: Vec<&LayerStyle> = seg
+        .layers
         .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.unsigned_area().total_cmp(&b.1.unsigned_area()))
-        .map(|(i, _)| i);
-    for (i, poly) in d.footprint.0.iter().enumerate() {
-        let label = labels.filter(|_| Some(i) == largest).map(|lp| (d.code.as_str(), lp));
-        let n = d.footprint.0.len();
-        let (s, h) = crate::shell::build(poly, job, label)
-            .map_err(|(low, why)| (low, if n > 1 { format!("island {} of {n}: {why}", i + 1) } else { why }))?;
-        label_mm = label_mm.or(h);
-        append(&mut shell, s.shell);
-        feet.extend(s.pillars);
-    }
-    let (shell, r, problem) = finish(shell);
-    if let Some(p) = problem {
-        return Err((false, format!("the shell is not closed and manifold: {p}")));
-    }
-    let size = |r: &crate::MeshReport| [0, 1, 2].map(|k| r.bbox[1][k] - r.bbox[0][k]);
-    let mut out = vec![DesignedPiece {
-        solid: shell,
-        size_mm: size(&r),
-        volume_mm3: r.volume_mm3,
-        kind: PieceKind::Shell,
-        replaces: Some(Replaced { volume_mm3: d.volume_mm3, measures: measure(&d.solid) }),
-        label_mm,
-        lying: None,
-        ..d.clone()
-    }];
-    for (k, (foot, s)) in feet.into_iter().enumerate() {
-        let (solid, r, problem) = finish(s);
-        if let Some(p) = problem {
-            return Err((false, format!("a pillar is not closed and manifold: {p}")));
+        .map(|l| p.styles.iter().find(|s| s.name == l.name).ok_or_else(|| DesignError::NoStyle(l.name.clone())))
+        .collect::<Result<_, _>>()?;
+    for (i, s) in styles.iter().enumerate().skip(1) {
+        let c = s.clearance(p.fit_offset_mm);
+        let ok = s.indent_mm >= 0.0
+            && s.thickness_mm - s.indent_mm > 0.0
+            && s.thickness_mm >= p.min_thickness_mm
+            && c >= 0.0
+            && c.is_finite();
+        if !ok {
+            return Err(DesignError::BadParams(format!(
+                "layer {}: need indent ≥ 0, thickness > indent, thickness ≥ the minimum thickness and a \
+                 clearance ≥ 0 (thickness {} mm, indent {} mm, clearance {c} mm)",
+                seg.layers[i].name, s.thickness_mm, s.indent_mm
+            )));
         }
-        let lying = Some(Box::new(lie_down(&solid)));
-        out.push(DesignedPiece {
-            lying,
-            code: format!("{}-P{}", d.code, k + 1),
-            layer: PILLAR_LAYER.to_string(),
-            material: d.material.clone(),
-            color: d.color,
-            size_mm: size(&r),
-            volume_mm3: r.volume_mm3,
-            solid,
-            footprint: MultiPolygon(vec![foot]),
-            pinch_shrink_mm: 0.0,
-            label_mm: None,
-            kind: PieceKind::Pillar,
-            replaces: None,
-        });
     }
-    Ok(out)
+    Ok(styles)
 }
 
-/// Appends `s` to `acc` as another shell.
-fn append(acc: &mut Solid, s: Solid) {
-    let off = acc.vertices.len() as u32;
-    acc.vertices.extend(s.vertices);
-    acc.triangles.extend(s.triangles.into_iter().map(|t| t.map(|v| v + off)));
+/// A piece's footprint after the offset, less its crumbs.
+struct Foot {
+    footprint: MultiPolygon<f64>,
+    slivers: usize,
+    /// Islands dropped as crumbs (those of `gone` included).
+    crumbs: usize,
+    /// The polygons of the piece (before the offset) nothing printable is
+    /// left of: their beds are not cut.
+    gone: Vec<Polygon<f64>>,
+}
+
+/// The footprint of `piece` after its offset. A layer piece's islands
+/// smaller than a square of the layer's minimum width, or with less volume
+/// than `p.min_volume_mm3`, are crumbs and dropped.
+fn foot(piece: &Piece, t: &Terrain, style: &LayerStyle, p: &DesignParams) -> Foot {
+    if piece.layer == 0 {
+        let (footprint, slivers) = base_footprint(&piece.area, &t.region, p.fit_offset_mm);
+        return Foot { footprint, slivers, crumbs: 0, gone: Vec::new() };
+    }
+    let c = style.clearance(p.fit_offset_mm);
+    let min_area = style.min_width_mm * style.min_width_mm;
+    let mut f = Foot { footprint: MultiPolygon(Vec::new()), slivers: 0, crumbs: 0, gone: Vec::new() };
+    for poly in &piece.area.0 {
+        let (parts, slivers) = layer_footprint(&MultiPolygon(vec![poly.clone()]), c);
+        f.slivers += slivers;
+        let (keep, crumbs): (Vec<_>, Vec<_>) = parts.0.into_iter().partition(|q| {
+            let a = q.unsigned_area();
+            a >= min_area && a * style.thickness_mm >= p.min_volume_mm3
+        });
+        if keep.is_empty() {
+            f.gone.push(poly.clone());
+            f.crumbs += 1;
+        } else {
+            f.crumbs += crumbs.len();
+        }
+        f.footprint.0.extend(keep);
+    }
+    f
+}
+
+/// The beds of the layers: each layer's area less the parts of it that
+/// were crumbs (`gone`, per layer), reaching half the layer's clearance
+/// beyond it.
+fn bed_areas(seg: &SegmentOutput, gone: &[Vec<Polygon<f64>>]) -> Vec<MultiPolygon<f64>> {
+    seg.layers
+        .par_iter()
+        .zip(gone)
+        .skip(1)
+        .map(|(l, g)| if g.is_empty() { l.area.clone() } else { l.area.difference(&MultiPolygon(g.clone())) })
+        .collect()
 }
 
 /// Runs the design stage: layer pieces extruded between the terrain lowered
@@ -341,230 +320,63 @@ pub fn design(
     p: &DesignParams,
     progress: &dyn ProgressSink,
 ) -> Result<Designed, DesignError> {
-    if !(p.fit_offset_mm >= 0.0 && p.fit_offset_mm.is_finite()) {
-        return Err(DesignError::BadParams(format!("fit_offset_mm must be ≥ 0, not {}", p.fit_offset_mm)));
+    let styles = styles(seg, p)?;
+    let pieces = &seg.segmented.pieces;
+    let feet: Vec<Foot> = pieces.par_iter().map(|piece| foot(piece, t, styles[piece.layer], p)).collect();
+    let mut gone: Vec<Vec<Polygon<f64>>> = vec![Vec::new(); seg.layers.len()];
+    for (piece, f) in pieces.iter().zip(&feet) {
+        gone[piece.layer].extend(f.gone.iter().cloned());
     }
-    let styles: Vec<&LayerStyle> = seg
-        .layers
-        .iter()
-        .map(|l| p.styles.iter().find(|s| s.name == l.name).ok_or_else(|| DesignError::NoStyle(l.name.clone())))
-        .collect::<Result<_, _>>()?;
-    for (i, s) in styles.iter().enumerate().skip(1) {
-        if !(s.indent_mm >= 0.0 && s.thickness_mm - s.indent_mm > 0.0 && s.thickness_mm >= p.min_thickness_mm) {
-            return Err(DesignError::BadParams(format!(
-                "layer {}: need indent ≥ 0, thickness > indent and thickness ≥ the minimum thickness \
-                 (thickness {} mm, indent {} mm)",
-                seg.layers[i].name, s.thickness_mm, s.indent_mm
-            )));
-        }
-    }
-    let tin = TinSurface::new(&tri.mesh);
+    let areas = bed_areas(seg, &gone);
     let beds: Vec<Bed> = seg
         .layers
         .iter()
         .zip(&styles)
         .skip(1)
-        .map(|(l, s)| Bed { layer: &l.name, area: &l.area, indent_mm: s.indent_mm })
+        .zip(&areas)
+        .map(|((l, s), area)| Bed {
+            layer: &l.name,
+            area,
+            indent_mm: s.indent_mm,
+            grow_mm: s.clearance(p.fit_offset_mm) / 2.0,
+        })
         .collect();
-    let shrunk: Vec<MultiPolygon<f64>> = seg
-        .layers
-        .iter()
-        .enumerate()
-        .map(|(i, l)| if i == 0 { MultiPolygon(vec![]) } else { shrink(&l.area, p.fit_offset_mm) })
-        .collect();
-    let pieces = &seg.segmented.pieces;
+    let beds = Beds::new(&beds);
+    let tin = TinSurface::new(&tri.mesh);
+    let layer_names: Vec<String> = seg.layers.iter().map(|l| l.name.clone()).collect();
+    let ctx = Ctx {
+        tin: &tin,
+        beds: &beds,
+        p,
+        styles: &styles,
+        layer_names: &layer_names,
+        diag: p.bed[0].hypot(p.bed[1]),
+        max_indent_mm: styles.iter().skip(1).map(|s| s.indent_mm).fold(0.0, f64::max),
+    };
     progress.phase("design", pieces.len() as u64);
-    let opts = ExtrudeOptions { min_thickness_mm: p.min_thickness_mm };
-    let diag = p.bed[0].hypot(p.bed[1]);
-    let max_indent_mm = styles.iter().skip(1).map(|s| s.indent_mm).fold(0.0, f64::max);
     let built: Vec<Result<Built, DesignError>> = pieces
         .par_iter()
-        .map(|piece| {
-            let style = styles[piece.layer];
-            let (footprint, slivers) = if piece.layer == 0 {
-                base_footprint(&piece.area, &t.region, p.fit_offset_mm)
-            } else {
-                layer_footprint(&piece.area, &shrunk[piece.layer], p.fit_offset_mm)
-            };
-            let mut solid = Solid { vertices: Vec::new(), triangles: Vec::new() };
-            // The code goes into the bottom of the largest island.
-            let largest = footprint
-                .0
-                .iter()
-                .enumerate()
-                .max_by(|a, b| a.1.unsigned_area().total_cmp(&b.1.unsigned_area()))
-                .map(|(i, _)| i);
-            let label: Result<Option<Label>, String> = match (&p.labels, largest) {
-                (None, _) | (_, None) => Ok(None),
-                (Some(lp), Some(i)) => place(&piece.code, &footprint.0[i], lp).map(Some),
-            };
-            // Layer pieces are thin: leave the minimum thickness and a layer more above the code.
-            let depth = p.labels.as_ref().map_or(0.0, |l| {
-                if piece.layer == 0 {
-                    l.depth_mm
-                } else {
-                    l.depth_mm.min(style.thickness_mm - p.min_thickness_mm - LAYER_MM)
-                }
-            });
-            let label = if depth < LAYER_MM / 2.0 && label.as_ref().is_ok_and(|l| l.is_some()) {
-                Err(format!("the piece is too thin ({} mm) for an engraving", style.thickness_mm))
-            } else {
-                label
-            };
-            let letters = label.as_ref().ok().and_then(|l| l.as_ref()).map(|l| (&l.letters, depth));
-            let cut_label = std::cell::Cell::new(false);
-            let one = |poly: &Polygon<f64>, with_label: bool| {
-                if piece.layer == 0 {
-                    let want = if with_label { letters } else { None };
-                    let (s, cut) = extrude_stepped_labelled(poly, &tin, &beds, p.min_thickness_mm, want)?;
-                    if cut {
-                        cut_label.set(true);
-                    }
-                    Ok(s)
-                } else {
-                    let top = Offset(&tin, style.thickness_mm - style.indent_mm);
-                    let bottom = Offset(&tin, -style.indent_mm);
-                    let want = if with_label { letters } else { None };
-                    let (s, cut) = extrude_with_pockets(poly, &top, &bottom, &opts, want)?;
-                    if cut {
-                        cut_label.set(true);
-                    }
-                    Ok(s)
-                }
-            };
-            let mut islands_skipped = Vec::new();
-            // What is actually extruded, and the most any island was shrunk.
-            let mut extruded: Vec<Polygon<f64>> = Vec::with_capacity(footprint.0.len());
-            let mut shrunk_mm = 0.0f64;
-            for (k, poly) in footprint.0.iter().enumerate() {
-                match one(poly, Some(k) == largest) {
-                    Ok(s) => {
-                        append(&mut solid, s);
-                        extruded.push(poly.clone());
-                    }
-                    // A boundary that touches itself (a pinch left by the boolean
-                    // operations) opens up when shrunk by a micrometre or two.
-                    Err(DesignError::BadFootprint(why)) => {
-                        let mut left = vec![poly.clone()];
-                        for d in PINCH_SHRINK_MM {
-                            let mut still = Vec::new();
-                            for part in shrink(&MultiPolygon(left), d).0 {
-                                match one(&part, false) {
-                                    Ok(s) => {
-                                        append(&mut solid, s);
-                                        extruded.push(part);
-                                        shrunk_mm = shrunk_mm.max(d);
-                                    }
-                                    Err(DesignError::BadFootprint(_)) => still.push(part),
-                                    Err(e) => return Err(e),
-                                }
-                            }
-                            left = still;
-                            if left.is_empty() {
-                                break;
-                            }
-                        }
-                        if !left.is_empty() {
-                            islands_skipped.push(why.clone());
-                        }
-                    }
-                    Err(e) => return Err(e),
-                }
-            }
+        .zip(&feet)
+        .map(|(piece, f)| {
+            let b = build(&ctx, piece, &f.footprint);
             progress.inc(1);
-            if solid.triangles.is_empty() {
-                return Ok(Built::default());
-            }
-            let (solid, r, mut problem) = finish(solid);
-            if !islands_skipped.is_empty() {
-                let note = format!("{} island(s) left out: {}", islands_skipped.len(), islands_skipped.join("; "));
-                problem = Some(problem.map_or(note.clone(), |p| format!("{p}; {note}")));
-            }
-            let size_mm = [0, 1, 2].map(|k| r.bbox[1][k] - r.bbox[0][k]);
-            let mut not_engraved = Vec::new();
-            let label_note = match &label {
-                Err(why) => Some(why.clone()),
-                Ok(Some(_)) if !cut_label.get() => Some(format!(
-                    "the piece is thinner than the {depth} mm engraving plus the minimum thickness where the \
-                     code would go"
-                )),
-                Ok(_) => None,
-            };
-            let placed = label.as_ref().ok().and_then(|l| l.as_ref());
-            let d = DesignedPiece {
-                code: piece.code.clone(),
-                layer: seg.layers[piece.layer].name.clone(),
-                material: style.material.clone(),
-                color: style.color,
-                solid,
-                size_mm,
-                volume_mm3: r.volume_mm3,
-                footprint: MultiPolygon(extruded),
-                pinch_shrink_mm: shrunk_mm,
-                label_mm: placed.filter(|_| cut_label.get()).map(|l| l.height_mm),
-                kind: PieceKind::Solid,
-                replaces: None,
-                lying: None,
-            };
-            let too_tall = size_mm[2] > p.max_height_mm;
-            let mut not_shelled = None;
-            if piece.layer == 0 && (p.pillars.enabled || too_tall) && problem.is_none() {
-                let job = ShellJob {
-                    tin: &tin,
-                    beds: &beds,
-                    min_thickness_mm: p.min_thickness_mm,
-                    max_indent_mm,
-                    fit_offset_mm: p.fit_offset_mm,
-                    params: &p.pillars,
-                    max_height_mm: p.max_height_mm,
-                    max_length_mm: diag,
-                    floor_mm: if too_tall { SHELL_FLOOR_MM } else { p.pillars.min_height_mm.max(SHELL_FLOOR_MM) },
-                    side_mm: p.pillars.size_mm.max(size_mm[2] * PILLAR_SLENDERNESS),
-                };
-                match shelled(&d, &job, p.labels.as_ref()) {
-                    Ok(pieces) => {
-                        for pillar in &pieces[1..] {
-                            not_engraved.push(SkippedPiece {
-                                code: pillar.code.clone(),
-                                reason: format!(
-                                    "a pillar is too narrow for its code; it stands in the socket of {} that the \
-                                     assembly guide shows",
-                                    d.code
-                                ),
-                            });
-                        }
-                        if pieces[0].label_mm.is_none() && p.labels.is_some() {
-                            not_engraved.push(SkippedPiece {
-                                code: d.code.clone(),
-                                reason: "no room for the code between the pillar sockets under the shell".into(),
-                            });
-                        }
-                        let pieces = pieces.into_iter().map(|d| (d, None)).collect();
-                        return Ok(Built { pieces, slivers, not_engraved, not_shelled: None });
-                    }
-                    // Too low to be worth a shell is the usual case: said only if it had to be one.
-                    Err((low, why)) => not_shelled = (too_tall || !low).then_some(why),
-                }
-            }
-            if let Some(n) = label_note {
-                not_engraved.push(SkippedPiece { code: d.code.clone(), reason: n });
-            }
-            Ok(Built { pieces: vec![(d, problem)], slivers, not_engraved, not_shelled })
+            b
         })
         .collect();
     let mut summary = DesignSummary::default();
     let mut out = Vec::with_capacity(pieces.len());
-    for (piece, b) in pieces.iter().zip(built) {
+    for ((piece, f), b) in pieces.iter().zip(&feet).zip(built) {
         let b = b?;
-        summary.slivers_dropped += b.slivers;
+        summary.slivers_dropped += f.slivers;
+        let gone: f64 = f.gone.iter().map(|g| g.unsigned_area()).sum();
+        if f.crumbs > 0 || gone > 0.0 {
+            let c = summary.crumbs_per_layer.entry(layer_names[piece.layer].clone()).or_default();
+            // (A piece left out whole is counted as a piece, not by its islands.)
+            c.0 += if b.pieces.is_empty() { 0 } else { f.crumbs };
+            c.1 += gone;
+        }
         if b.pieces.is_empty() {
-            let reason = format!(
-                "nothing is left of its {:.3} mm² after the {} mm fit offset: it is nowhere wider than the \
-                 offset (for a path layer, raise the class's min_width_mm above it)",
-                piece.area.unsigned_area(),
-                p.fit_offset_mm
-            );
-            summary.skipped.push(SkippedPiece { code: piece.code.clone(), reason });
+            summary.skipped.push(SkippedPiece { code: piece.code.clone(), reason: crumb_reason(piece, &styles, p) });
             continue;
         }
         summary.not_engraved.extend(b.not_engraved);
@@ -572,40 +384,58 @@ pub fn design(
             summary.not_shelled.push(SkippedPiece { code: piece.code.clone(), reason });
         }
         for (d, problem) in b.pieces {
-            if let Some(reason) = problem {
-                summary.not_manifold.push(SkippedPiece { code: d.code.clone(), reason });
-            }
-            match d.kind {
-                PieceKind::Shell => {
-                    summary.shells += 1;
-                    summary.shelled_volume_mm3[0] += d.replaces.map_or(0.0, |r| r.volume_mm3);
-                    summary.shelled_volume_mm3[1] += d.volume_mm3;
-                }
-                PieceKind::Pillar => {
-                    summary.pillars += 1;
-                    summary.shelled_volume_mm3[1] += d.volume_mm3;
-                }
-                PieceKind::Solid => {}
-            }
-            *summary.pieces_per_layer.entry(d.layer.clone()).or_default() += 1;
-            summary.triangles += d.solid.triangles.len();
-            *summary.volume_per_material.entry(d.material.clone()).or_default() += d.volume_mm3;
-            let size_mm = match &d.lying {
-                Some(l) => {
-                    let r = crate::check::check(&l.solid);
-                    [0, 1, 2].map(|k| r.bbox[1][k] - r.bbox[0][k])
-                }
-                None => d.size_mm,
-            };
-            let size = |k: usize| size_mm[k];
-            if size(2) > p.max_height_mm {
-                summary.too_tall.push(d.code.clone());
-            }
-            if size(0).hypot(size(1)) > diag {
-                summary.too_wide.push(d.code.clone());
-            }
+            count(&mut summary, &d, problem, p, ctx.diag);
             out.push(d);
         }
     }
     Ok(Designed { pieces: out, summary })
+}
+
+/// Why nothing of `piece` is printed.
+fn crumb_reason(piece: &Piece, styles: &[&LayerStyle], p: &DesignParams) -> String {
+    let s = styles[piece.layer];
+    format!(
+        "a crumb: nothing of its {:.2} mm² is left after giving up half the {} mm clearance but islands smaller \
+         than {:.2} mm² ({} mm square) or {} mm³; it is left out with its bed",
+        piece.area.unsigned_area(),
+        s.clearance(p.fit_offset_mm),
+        s.min_width_mm * s.min_width_mm,
+        s.min_width_mm,
+        p.min_volume_mm3
+    )
+}
+
+/// Adds a built piece to the summary's figures.
+fn count(summary: &mut DesignSummary, d: &DesignedPiece, problem: Option<String>, p: &DesignParams, diag: f64) {
+    if let Some(reason) = problem {
+        summary.not_manifold.push(SkippedPiece { code: d.code.clone(), reason });
+    }
+    match d.kind {
+        PieceKind::Shell => {
+            summary.shells += 1;
+            summary.shelled_volume_mm3[0] += d.replaces.map_or(0.0, |r| r.volume_mm3);
+            summary.shelled_volume_mm3[1] += d.volume_mm3;
+        }
+        PieceKind::Pillar => {
+            summary.pillars += 1;
+            summary.shelled_volume_mm3[1] += d.volume_mm3;
+        }
+        PieceKind::Solid => {}
+    }
+    *summary.pieces_per_layer.entry(d.layer.clone()).or_default() += 1;
+    summary.triangles += d.solid.triangles.len();
+    *summary.volume_per_material.entry(d.material.clone()).or_default() += d.volume_mm3;
+    let size_mm = match &d.lying {
+        Some(l) => {
+            let r = crate::check::check(&l.solid);
+            [0, 1, 2].map(|k| r.bbox[1][k] - r.bbox[0][k])
+        }
+        None => d.size_mm,
+    };
+    if size_mm[2] > p.max_height_mm {
+        summary.too_tall.push(d.code.clone());
+    }
+    if size_mm[0].hypot(size_mm[1]) > diag {
+        summary.too_wide.push(d.code.clone());
+    }
 }

@@ -3,9 +3,10 @@
 //! layers, where it follows the terrain lowered by that layer's indent.
 //!
 //! One constrained triangulation of the footprint is made with the TIN's edges
-//! as constraints (the beds are unions of TIN triangles, so their boundaries
-//! are TIN edges). Every triangle gets the *level* of the bed its centroid
-//! lies in (level 0 = no bed; layers with the same indent share a level). The
+//! and the beds' outer boundary ([`Beds::edges`]) as constraints (the layers'
+//! own outlines are TIN edges). Every triangle gets the *level* of the bed its
+//! centroid lies in ([`Beds::at`]; level 0 = no bed; layers with the same
+//! indent share a level). The
 //! top cap has one copy of a vertex per level among its triangles; where two
 //! triangles of different levels share an edge a vertical step wall joins
 //! their copies. The outer walls run from the top copy down to the bottom.
@@ -22,71 +23,12 @@ use std::collections::HashMap;
 
 use geo_types::{MultiPolygon, Polygon};
 
+use crate::beds::Beds;
 use crate::planar::triangulate;
-use crate::seggrid::{Seg, SegGrid};
+use crate::seggrid::Seg;
 use crate::solid::{boundary_edges, coarse_cap, compact, Solid, Surface};
 use crate::tin::TinSurface;
 use crate::DesignError;
-
-/// A bed the base is indented under: a feature layer's full area.
-#[derive(Clone, Copy, Debug)]
-pub struct Bed<'a> {
-    /// The layer's name (for errors).
-    pub layer: &'a str,
-    /// The layer's area (model mm).
-    pub area: &'a MultiPolygon<f64>,
-    /// How far (mm) the base top is lowered inside the bed.
-    pub indent_mm: f64,
-}
-
-/// A bed's boundary as an index for point-in-area tests.
-struct BedIndex {
-    grid: SegGrid,
-    lo: [f64; 2],
-    hi: [f64; 2],
-}
-
-impl BedIndex {
-    fn new(area: &MultiPolygon<f64>) -> BedIndex {
-        let mut segs: Vec<Seg> = Vec::new();
-        for p in &area.0 {
-            for ls in std::iter::once(p.exterior()).chain(p.interiors()) {
-                for l in ls.lines() {
-                    segs.push([[l.start.x, l.start.y], [l.end.x, l.end.y]]);
-                }
-            }
-        }
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for s in &segs {
-            for q in s {
-                for k in 0..2 {
-                    lo[k] = lo[k].min(q[k]);
-                    hi[k] = hi[k].max(q[k]);
-                }
-            }
-        }
-        BedIndex { grid: SegGrid::new(segs), lo, hi }
-    }
-
-    /// True if `p` is inside (crossing parity of a ray towards +x).
-    fn contains(&self, p: [f64; 2], scratch: &mut Vec<u32>) -> bool {
-        if p[0] < self.lo[0] || p[0] > self.hi[0] || p[1] < self.lo[1] || p[1] > self.hi[1] {
-            return false;
-        }
-        self.grid.query([[p[0], p[1]], [self.hi[0], p[1]]], scratch);
-        let mut inside = false;
-        for &i in scratch.iter() {
-            let [a, b] = self.grid.segs[i as usize];
-            if (a[1] > p[1]) != (b[1] > p[1]) {
-                let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-                if x > p[0] {
-                    inside = !inside;
-                }
-            }
-        }
-        inside
-    }
-}
 
 /// What is under a base piece's top.
 #[derive(Clone, Copy)]
@@ -104,9 +46,6 @@ pub enum Under<'a> {
     },
 }
 
-/// Indents are merged into levels at this resolution (mm).
-const LEVEL_RES_MM: f64 = 1e-3;
-
 /// Extrudes `footprint` from z = 0 up to the terrain `tin`, lowered by the
 /// indent of whichever of `beds` covers each point, into one closed,
 /// 2-manifold, outward-oriented solid with vertical steps at the bed edges.
@@ -116,7 +55,7 @@ const LEVEL_RES_MM: f64 = 1e-3;
 pub fn extrude_stepped(
     footprint: &Polygon<f64>,
     tin: &TinSurface,
-    beds: &[Bed],
+    beds: &Beds,
     min_thickness_mm: f64,
 ) -> Result<Solid, DesignError> {
     extrude_stepped_labelled(footprint, tin, beds, min_thickness_mm, None).map(|(s, _)| s)
@@ -129,7 +68,7 @@ pub fn extrude_stepped(
 pub fn extrude_stepped_labelled(
     footprint: &Polygon<f64>,
     tin: &TinSurface,
-    beds: &[Bed],
+    beds: &Beds,
     min_thickness_mm: f64,
     label: Option<(&MultiPolygon<f64>, f64)>,
 ) -> Result<(Solid, bool), DesignError> {
@@ -144,7 +83,7 @@ pub fn extrude_stepped_labelled(
 pub fn extrude_base(
     footprint: &Polygon<f64>,
     tin: &TinSurface,
-    beds: &[Bed],
+    beds: &Beds,
     min_thickness_mm: f64,
     under: Under,
 ) -> Result<(Solid, bool), DesignError> {
@@ -153,47 +92,35 @@ pub fn extrude_base(
     let mut lines = Vec::new();
     tin.breaklines(lo, hi, &mut lines);
     let cut = crate::cut::cut(&rings, &lines);
-    let segments = match under {
-        Under::Flat(_) => cut.segments,
-        Under::Shell { bosses, .. } => crate::cut::split_crossings(cut.segments, &crate::shell::outlines(bosses)),
+    // The beds' outer boundary: where the top steps down off the terrain.
+    let mut edges: Vec<Seg> = Vec::new();
+    beds.edges(lo, hi, &mut edges);
+    let (rings, segments) = if edges.is_empty() {
+        (cut.rings, cut.segments)
+    } else {
+        let walls = crate::cut::cut(&cut.rings, &edges);
+        (walls.rings, crate::cut::split_crossings(cut.segments, &walls.segments))
     };
-    let fine = compact(triangulate(&cut.rings, &segments)?);
+    let segments = match under {
+        Under::Flat(_) => segments,
+        Under::Shell { bosses, .. } => crate::cut::split_crossings(segments, &crate::shell::outlines(bosses)),
+    };
+    let fine = compact(triangulate(&rings, &segments)?);
     if fine.triangles.is_empty() {
         return Err(DesignError::Triangulation("the footprint triangulation is empty".into()));
     }
-    // Levels: 0 = no bed, then one per distinct positive indent.
-    let mut indents: Vec<f64> = vec![0.0];
-    let mut bed_level = Vec::with_capacity(beds.len());
-    for b in beds {
-        let d = (b.indent_mm / LEVEL_RES_MM).round() * LEVEL_RES_MM;
-        let l = match indents.iter().position(|&x| x == d) {
-            Some(l) => l,
-            None => {
-                indents.push(d);
-                indents.len() - 1
-            }
-        };
-        bed_level.push(l);
-    }
-    let index: Vec<Option<BedIndex>> = beds
-        .iter()
-        .map(|b| {
-            let non_empty = b.area.0.iter().any(|p| p.exterior().0.len() > 2);
-            non_empty.then(|| BedIndex::new(b.area))
-        })
-        .collect();
-    // The level (and bed) of every triangle, by its centroid.
+    let indents = beds.indents();
+    // The bed (and level) of every triangle, by its centroid.
     let mut scratch = Vec::new();
     let tri_bed: Vec<Option<usize>> = fine
         .triangles
         .iter()
         .map(|t| {
             let p = t.map(|v| fine.points[v as usize]);
-            let c = [(p[0][0] + p[1][0] + p[2][0]) / 3.0, (p[0][1] + p[1][1] + p[2][1]) / 3.0];
-            index.iter().position(|ix| ix.as_ref().is_some_and(|ix| ix.contains(c, &mut scratch)))
+            beds.at([(p[0][0] + p[1][0] + p[2][0]) / 3.0, (p[0][1] + p[1][1] + p[2][1]) / 3.0], &mut scratch)
         })
         .collect();
-    let level = |t: usize| tri_bed[t].map_or(0, |k| bed_level[k]);
+    let level = |t: usize| tri_bed[t].map_or(0, |k| beds.level(k));
     let surface: Vec<f64> = fine.points.iter().map(|p| tin.height(p[0], p[1])).collect();
     let min = min_thickness_mm.max(1e-4);
     let floor = |p: [f64; 2]| match under {
@@ -207,7 +134,7 @@ pub fn extrude_base(
             owner.insert((t[k], t[(k + 1) % 3]), ti);
         }
     }
-    let shifted = crate::pinch::shifted_corners(&fine.points, &fine.triangles, &owner, &level, &indents);
+    let shifted = crate::pinch::shifted_corners(&fine.points, &fine.triangles, &owner, &level, indents);
 
     let mut vertices: Vec<[f64; 3]> = Vec::new();
     // (planar vertex, level, pinch copy) -> solid vertex.
@@ -231,7 +158,7 @@ pub fn extrude_base(
                     if !z.is_finite() || z - f < min {
                         return Err(match tri_bed[ti] {
                             Some(b) if f == 0.0 => DesignError::BedTooDeep {
-                                layer: beds[b].layer.to_string(),
+                                layer: beds.layer(b).to_string(),
                                 x: p[0],
                                 y: p[1],
                                 floor: z,

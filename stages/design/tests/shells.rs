@@ -76,12 +76,13 @@ fn tall_base_pieces_become_shells_on_pillars_that_fit_their_sockets() {
             assert_eq!(under.len(), 2, "{}: {under:?}", pillar.code);
             assert!(under[0].abs() < 1e-9, "{} stands on the table", pillar.code);
             assert!((above[0] - under[1]).abs() < 1e-4, "{}: head {} vs ceiling {}", pillar.code, under[1], above[0]);
-            // The socket is the offset wider than the pillar on every side; just
-            // outside it the wall hangs the socket depth down.
+            // The socket is half the offset (the total play) wider than the
+            // pillar on every side; just outside it the wall hangs the socket
+            // depth down.
             for (dx, dy) in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
                 let at = |r: f64| (c.x + dx * r + dy * 0.0137, c.y + dy * r + dx * 0.0213);
-                let (xi, yi) = at(half + offset - 0.02);
-                let (xo, yo) = at(half + offset + 0.02);
+                let (xi, yi) = at(half + offset / 2.0 - 0.02);
+                let (xo, yo) = at(half + offset / 2.0 + 0.02);
                 let (inside, wall) = (crossings(&shell.solid, xi, yi), crossings(&shell.solid, xo, yo));
                 // (the top runs parallel to the underside: compare thicknesses)
                 assert!(

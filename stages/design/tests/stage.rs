@@ -51,17 +51,20 @@ fn every_piece_is_printable_and_fits_its_bed() {
         assert!((r.volume_mm3 - piece.volume_mm3).abs() < 1e-9);
     }
     let o = p.fit_offset_mm;
+    use landscaper_design::Surface;
+    let tin = landscaper_design::TinSurface::new(&tri.mesh);
+    let region = SegGrid::new(segs(&MultiPolygon(vec![t.region.clone()])));
     for (li, layer) in seg.layers.iter().enumerate().skip(1) {
         let fps: Vec<&MultiPolygon<f64>> =
             d.pieces.iter().filter(|x| x.layer == layer.name).map(|x| &x.footprint).collect();
-        // Inside the bed: never a negative gap.
+        // Inside the outline: never a negative gap.
         for fp in &fps {
             let outside = fp.difference(&layer.area).unsigned_area();
-            assert!(outside < 1e-6, "{}: {outside} mm² outside the bed", layer.name);
+            assert!(outside < 1e-6, "{}: {outside} mm² outside the outline", layer.name);
         }
-        // The gap measured along the inward normal of the bed wall (so sharp
-        // convex corners, at o·√2 from the piece corner, count as o), except
-        // within o of a cut, where the ray runs along the gap between pieces.
+        // Every piece edge is half the offset inside the outline, measured
+        // along its inward normal (away from corners and from cuts, where
+        // the ray runs along the gap between pieces).
         let own: Vec<_> = seg.segmented.pieces.iter().filter(|x| x.layer == li).collect();
         let bed = SegGrid::new(segs(&layer.area));
         let cuts: Vec<Seg> = own
@@ -71,24 +74,60 @@ fn every_piece_is_printable_and_fits_its_bed() {
             .collect();
         let cut_grid = SegGrid::new(cuts.clone());
         let all: Vec<Seg> = fps.iter().flat_map(|f| segs(f)).collect();
-        let all_grid = SegGrid::new(all.clone());
         let corners: Vec<[f64; 2]> = segs(&layer.area).iter().map(|s| s[0]).collect();
+        let others: Vec<Seg> =
+            seg.layers.iter().skip(1).filter(|l| l.name != layer.name).flat_map(|l| segs(&l.area)).collect();
+        let others = SegGrid::new(others);
+        let style = p.styles.iter().find(|s| s.name == layer.name).unwrap();
+        let (mut walls, mut edges) = (0, 0);
         for (q, n) in normal_samples(&layer.area, 0.25) {
-            if !cuts.is_empty() && dist(&cut_grid, q) < o {
+            if (!cuts.is_empty() && dist(&cut_grid, q) < o)
+                || corners.iter().any(|c| (c[0] - q[0]).hypot(c[1] - q[1]) < o)
+            {
                 continue;
             }
-            // Anywhere: at most o·√2 (at a sharp convex corner) from a piece.
-            let d = dist(&all_grid, q);
-            assert!(d <= o * 2f64.sqrt() + 1e-3, "{}: distance {d} mm at {q:?}", layer.name);
-            // Along the normal, away from the corners: at most o.
-            if corners.iter().all(|c| (c[0] - q[0]).hypot(c[1] - q[1]) > o) {
-                let g = ray(q, n, &all);
-                assert!(g <= o + 1e-3, "{}: gap {g} mm at {q:?}", layer.name);
+            let g = ray(q, n, &all);
+            assert!(g >= o / 2.0 - 1e-3 && g <= o / 2.0 + 0.02, "{}: edge {g} mm inside at {q:?}", layer.name);
+            edges += 1;
+            // The bed wall is half the offset outside the outline: just
+            // inside it the base is at the bed's floor, just outside at the
+            // terrain (away from other layers and the region's edge).
+            let at = |r: f64| [q[0] - n[0] * r, q[1] - n[1] * r];
+            let (inner, outer) = (at(o / 2.0 - 1e-3), at(o / 2.0 + 0.02));
+            if dist(&others, q) < 2.0 * o || dist(&region, q) < 2.0 * o {
+                continue;
             }
+            let (Some(zi), Some(zo)) = (base_top(&d, inner), base_top(&d, outer)) else { continue };
+            let h = |p: [f64; 2]| tin.height(p[0], p[1]);
+            assert!((zi - (h(inner) - style.indent_mm)).abs() < 1e-4, "{}: bed floor {zi} at {inner:?}", layer.name);
+            assert!((zo - h(outer)).abs() < 1e-4, "{}: terrain {zo} vs {} at {outer:?}", layer.name, h(outer));
+            walls += 1;
         }
+        assert!(edges > 20 && walls > 20, "{}: {edges} edges, {walls} walls measured", layer.name);
         let areas: Vec<(&str, &MultiPolygon<f64>)> = own.iter().map(|x| (x.code.as_str(), &x.area)).collect();
         assert_cut_gaps(&areas, &fps, &layer.area, o);
     }
+}
+
+/// The height of the highest upward face of a base piece over `q`.
+fn base_top(d: &Designed, q: [f64; 2]) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for piece in d.pieces.iter().filter(|x| x.layer == "base") {
+        for t in &piece.solid.triangles {
+            let v = t.map(|i| piece.solid.vertices[i as usize]);
+            let area2 = (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1]);
+            if area2 <= 1e-12 {
+                continue;
+            }
+            let w = |a: [f64; 3], b: [f64; 3]| ((b[0] - a[0]) * (q[1] - a[1]) - (q[0] - a[0]) * (b[1] - a[1])) / area2;
+            let (l0, l1, l2) = (w(v[1], v[2]), w(v[2], v[0]), w(v[0], v[1]));
+            if l0 >= 0.0 && l1 >= 0.0 && l2 >= 0.0 {
+                let z = l0 * v[0][2] + l1 * v[1][2] + l2 * v[2][2];
+                best = Some(best.map_or(z, |b: f64| b.max(z)));
+            }
+        }
+    }
+    best
 }
 
 /// Neighbouring pieces (`areas`: code and segment-stage area; `fps`: their
@@ -210,14 +249,14 @@ fn offset_change_moves_layer_footprints_by_the_expected_area() {
     let d1 = design(&t, &tri, &seg, &params(o1), &NoProgress).unwrap();
     let d2 = design(&t, &tri, &seg, &params(o2), &NoProgress).unwrap();
     for layer in ["water", "buildings"] {
-        // Whole layers (one piece each): every edge is a bed wall and moves by Δo.
+        // Whole layers (one piece each): every edge is an outline and moves by Δo/2.
         let a = d1.pieces.iter().find(|x| x.layer == layer).unwrap();
         let b = d2.pieces.iter().find(|x| x.layer == layer).unwrap();
         let len = |m: &MultiPolygon<f64>| segs(m).iter().map(|[p, q]| (p[0] - q[0]).hypot(p[1] - q[1])).sum::<f64>();
         // The mean perimeter makes it exact for straight edges and sharp corners.
         let perimeter = (len(&a.footprint) + len(&b.footprint)) / 2.0;
         let got = a.footprint.unsigned_area() - b.footprint.unsigned_area();
-        let want = perimeter * (o2 - o1);
+        let want = perimeter * (o2 - o1) / 2.0;
         assert!((got - want).abs() < 1e-3 * want, "{layer}: area change {got} vs {want}");
     }
 }
@@ -313,8 +352,9 @@ fn base_copies(d: &Designed, x: f64, y: f64) -> Vec<f64> {
 
 #[test]
 fn steps_meet_each_other_and_the_outer_wall() {
+    // Without an offset the beds are the layers' areas exactly.
     let (t, tri, seg) = world();
-    let d = design(&t, &tri, &seg, &params(0.4), &NoProgress).unwrap();
+    let d = design(&t, &tri, &seg, &params(0.0), &NoProgress).unwrap();
     let tin = landscaper_design::TinSurface::new(&tri.mesh);
     use landscaper_design::Surface;
     // Water (indent 1), buildings (0.6) and the bare base meet at (45, 20):
@@ -335,14 +375,30 @@ fn steps_meet_each_other_and_the_outer_wall() {
         // Single precision, as in the files.
         assert!((got - want).abs() < 1e-5, "{z:?} vs terrain {h}");
     }
+    // With the offset, the band round both beds is at one of their floors
+    // where they meet (no piece stands there); the terrain starts half the
+    // offset out.
+    let d = design(&t, &tri, &seg, &params(0.4), &NoProgress).unwrap();
+    for (x, y, indents) in [
+        (45.1, 19.9, &[1.0, 0.6][..]),
+        (44.9, 19.9, &[1.0][..]),
+        (45.0, 19.75, &[0.0][..]),
+        (52.0, 19.9, &[0.6][..]),
+        (52.0, 19.75, &[0.0][..]),
+    ] {
+        let z = base_top(&d, [x, y]).unwrap_or_else(|| panic!("no base at ({x}, {y})"));
+        let h = tin.height(x, y);
+        assert!(indents.iter().any(|i| (z - (h - i)).abs() < 1e-4), "({x}, {y}): {z}, terrain {h}, {indents:?}");
+    }
 }
 
 #[test]
 fn beds_touching_at_a_corner_are_still_manifold() {
     // Buildings and forest (same indent) touch at (60, 40): without the pinch
-    // copies the base would touch itself along a vertical edge there.
+    // copies the base would touch itself along a vertical edge there. (With
+    // an offset their bands overlap there and it is no pinch.)
     let (t, tri, seg) = common::world::pinched_world();
-    let d = design(&t, &tri, &seg, &params(0.4), &NoProgress).unwrap();
+    let d = design(&t, &tri, &seg, &params(0.0), &NoProgress).unwrap();
     assert!(d.summary.not_manifold.is_empty(), "{:?}", d.summary.not_manifold);
     for piece in &d.pieces {
         let r = check(&piece.solid);
@@ -395,4 +451,39 @@ fn codes_are_engraved_into_the_bottoms_and_take_their_volume() {
         "every base piece has its code"
     );
     assert!(engraved > bases, "{engraved} pieces engraved, {bases} of them base pieces");
+}
+
+#[test]
+fn crumbs_are_left_out_with_their_beds() {
+    let (t, tri, seg) = common::world::crumb_world();
+    let d = design(&t, &tri, &seg, &params(0.4), &NoProgress).unwrap();
+    // The lake and the crumb are one piece of the segment stage (small parts
+    // of one cell are grouped): the crumb is an island of it, dropped.
+    let water: Vec<_> = seg.segmented.pieces.iter().filter(|p| seg.layers[p.layer].name == "water").collect();
+    assert_eq!(water.len(), 1);
+    assert_eq!(water[0].area.0.len(), 2);
+    let lake = d.pieces.iter().find(|p| p.code == water[0].code).unwrap();
+    assert_eq!(lake.footprint.0.len(), 1, "only the lake is printed");
+    let (n, mm2) = d.summary.crumbs_per_layer["water"];
+    assert_eq!(n, 1);
+    assert!((mm2 - 1.21).abs() < 1e-6, "{mm2}");
+    // Alone in its own piece it is left out whole, and says why.
+    let (t2, tri2, mut seg2) = common::world::crumb_world();
+    for p in seg2.segmented.pieces.iter_mut().filter(|p| p.area.0.len() == 2) {
+        p.area.0.retain(|q| q.unsigned_area() < 2.0);
+    }
+    let d2 = design(&t2, &tri2, &seg2, &params(0.4), &NoProgress).unwrap();
+    let why = d2.summary.skipped.iter().find(|s| s.code == water[0].code).expect("the crumb piece is listed");
+    assert!(why.reason.contains("crumb"), "{}", why.reason);
+    assert_eq!(d2.summary.crumbs_per_layer["water"].0, 0);
+    // No bed under it: the base is the terrain there (and round it).
+    use landscaper_design::Surface;
+    let tin = landscaper_design::TinSurface::new(&tri.mesh);
+    for q in [[70.55, 20.55], [70.05, 20.05], [69.9, 20.55]] {
+        let z = base_top(&d, q).unwrap();
+        assert!((z - tin.height(q[0], q[1])).abs() < 1e-4, "{q:?}: {z}");
+    }
+    // The lake keeps its bed.
+    let z = base_top(&d, [30.0, 30.0]).unwrap();
+    assert!((z - (tin.height(30.0, 30.0) - 1.0)).abs() < 1e-4);
 }

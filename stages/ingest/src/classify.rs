@@ -155,6 +155,26 @@ pub(crate) fn classify(
                             *s.skipped.entry("smaller than min_area_mm2".into()).or_insert(0) += 1;
                             continue;
                         }
+                        let clipped = if c.kind == FeatureKind::Building {
+                            match widen(&clipped, c.min_outline_mm) {
+                                Some(w) => {
+                                    s.widened += 1;
+                                    w.intersection(&region_mp).orient(geo::orient::Direction::Default)
+                                }
+                                None => clipped,
+                            }
+                        } else {
+                            clipped
+                        };
+                        let (grown, thin) = landscaper_model::width::widen_thin(&clipped, c.min_outline_mm);
+                        let clipped = if thin.parts > 0 {
+                            grown.intersection(&region_mp).orient(geo::orient::Direction::Default)
+                        } else {
+                            clipped
+                        };
+                        s.thin_parts += thin.parts as u64;
+                        s.thin_mm2 += thin.area_mm2;
+                        let a = clipped.unsigned_area();
                         let attrs = KEPT_ATTRS
                             .iter()
                             .filter(|_| c.kind == FeatureKind::Building)
@@ -176,10 +196,10 @@ pub(crate) fn classify(
                         };
                         let ls = LineString::new(ls.coords().map(|c| to_model(*c)).collect());
                         let width_m = o.tag(&key).and_then(|v| c.widths_m.get(v)).copied().unwrap_or(c.width_m);
-                        let w = frame.mm(width_m).max(c.min_width_mm);
+                        let w = frame.mm(width_m).max(c.min_outline_mm);
                         let style = geo::algorithm::buffer::BufferStyle::new(w / 2.0)
-                            .line_join(geo::algorithm::buffer::LineJoin::Round(w / 8.0))
-                            .line_cap(geo::algorithm::buffer::LineCap::Round(w / 8.0));
+                            .line_join(geo::algorithm::buffer::LineJoin::Round(ARC_STEP_RAD))
+                            .line_cap(geo::algorithm::buffer::LineCap::Round(ARC_STEP_RAD));
                         let b = ls.buffer_with_style(style);
                         if b.0.is_empty() {
                             *s.skipped.entry("degenerate line".into()).or_insert(0) += 1;
@@ -216,6 +236,26 @@ pub(crate) fn classify(
         summaries.insert(c.name.clone(), s);
     }
     (features, summaries)
+}
+
+/// The angle (radians) each segment of a path's round joins and caps spans.
+const ARC_STEP_RAD: f64 = 0.2;
+
+/// A building narrower than `min_mm` (the side of its minimum-area
+/// rectangle), grown with mitred corners by half the difference and a
+/// micrometre, so it is at least `min_mm` wide; `None` if it is wide enough.
+fn widen(mp: &MultiPolygon<f64>, min_mm: f64) -> Option<MultiPolygon<f64>> {
+    use geo::MinimumRotatedRect;
+    let rect = mp.minimum_rotated_rect()?;
+    let sides: Vec<f64> = rect.exterior().lines().map(|l| (l.end.x - l.start.x).hypot(l.end.y - l.start.y)).collect();
+    let narrow = sides.iter().copied().fold(f64::INFINITY, f64::min);
+    if narrow.is_nan() || narrow >= min_mm {
+        return None;
+    }
+    let d = (min_mm - narrow) / 2.0 + 1e-3;
+    let style = geo::algorithm::buffer::BufferStyle::new(d).line_join(geo::algorithm::buffer::LineJoin::Miter(2.0));
+    let grown = mp.buffer_with_style(style);
+    (!grown.0.is_empty()).then_some(grown)
 }
 
 fn map_mp(mp: &MultiPolygon<f64>, f: &impl Fn(Coord<f64>) -> Coord<f64>) -> MultiPolygon<f64> {

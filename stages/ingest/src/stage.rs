@@ -15,7 +15,7 @@ use crate::osm;
 use crate::proj::Crs;
 
 /// Bumped when ingest's output changes for the same inputs and parameters.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 3;
 
 /// Which objects a class takes and how paths are widened: the part of a
 /// feature class that ingest reads.
@@ -35,8 +35,10 @@ pub struct ClassSelect {
     pub width_m: f64,
     /// Path width per tag value (m).
     pub widths_m: BTreeMap<String, f64>,
-    /// Minimum printed path width (mm).
-    pub min_width_mm: f64,
+    /// The narrowest outline (mm) of a feature: the class's minimum printed
+    /// width plus its clearance (paths are widened to it, small buildings
+    /// grown to it, narrower parts of areas removed).
+    pub min_outline_mm: f64,
     /// Smallest kept area (mm²).
     pub min_area_mm2: f64,
 }
@@ -81,7 +83,7 @@ impl IngestParams {
                 shared: c.shared,
                 width_m: c.width_m,
                 widths_m: c.widths_m.clone(),
-                min_width_mm: c.min_width_mm,
+                min_outline_mm: c.min_outline_mm(cfg.fit_offset_mm),
                 min_area_mm2: c.min_area_mm2,
             })
             .collect();
@@ -139,6 +141,17 @@ pub struct ClassSummary {
     pub area_mm2: f64,
     /// Objects dropped, by reason.
     pub skipped: BTreeMap<String, u64>,
+    /// Buildings narrower than the class's minimum outline, grown to it.
+    #[serde(default)]
+    pub widened: u64,
+    /// Parts of areas narrower than the class's minimum outline (its
+    /// minimum printed width plus its clearance), widened to it, and their
+    /// area before (mm²).
+    #[serde(default)]
+    pub thin_parts: u64,
+    /// See `thin_parts`.
+    #[serde(default)]
+    pub thin_mm2: f64,
 }
 
 /// The ingest summary in `report.json`.

@@ -56,12 +56,19 @@ pub struct FeatureClass {
     /// Widths in metres per value of the first tag key, e.g. `{"primary": 12}`.
     #[serde(default)]
     pub widths_m: std::collections::BTreeMap<String, f64>,
-    /// Minimum width of a path in model mm (paper section 6.1): the width of its
-    /// bed in the base. The printed piece is this less the fit offset, so the
-    /// default 1.2 mm prints 0.8 mm wide (two 0.4 mm lines, above the paper's
-    /// 0.5 mm) at the default 0.4 mm offset.
-    #[serde(default = "d_min_width")]
-    pub min_width_mm: f64,
+    /// The narrowest a printed piece of this class may be, in model mm
+    /// (paper section 6.1 asks for at least 0.5 mm; the default 0.8 mm is two
+    /// 0.4 mm extrusion lines). Ingest widens paths (and grows small
+    /// buildings) to this plus the class's clearance, so that after each side
+    /// gives up half the clearance the piece prints this wide; parts of areas
+    /// narrower than that are removed from the layer (and counted).
+    #[serde(default = "d_min_printed_width")]
+    pub min_printed_width_mm: f64,
+    /// This class's own total clearance (mm) between its pieces and what they
+    /// meet (bed walls, neighbours), instead of the model's `fit_offset_mm`;
+    /// each side gives up half.
+    #[serde(default)]
+    pub fit_offset_mm: Option<f64>,
     /// Smallest area in model mm² kept for this class; smaller ones are dropped and counted.
     #[serde(default = "d_min_area")]
     pub min_area_mm2: f64,
@@ -79,9 +86,12 @@ fn d_indent() -> f64 {
 fn d_width() -> f64 {
     4.0
 }
-fn d_min_width() -> f64 {
-    1.2
+fn d_min_printed_width() -> f64 {
+    0.8
 }
+
+/// The paper's smallest printable width (section 6.1), mm.
+pub const PAPER_MIN_WIDTH_MM: f64 = 0.5;
 fn d_min_area() -> f64 {
     0.25
 }
@@ -146,6 +156,18 @@ impl FeatureClass {
         self.width_m
     }
 
+    /// The total clearance (mm) of this class's pieces: its own
+    /// `fit_offset_mm`, else the model's `global`.
+    pub fn clearance_mm(&self, global: f64) -> f64 {
+        self.fit_offset_mm.unwrap_or(global)
+    }
+
+    /// The narrowest outline (mm) a feature of this class may have: the
+    /// printed minimum plus the clearance, half of which each side gives up.
+    pub fn min_outline_mm(&self, global_clearance: f64) -> f64 {
+        self.min_printed_width_mm + self.clearance_mm(global_clearance)
+    }
+
     /// Checks the class; the error says what is wrong.
     pub fn validate(&self) -> Result<(), String> {
         if self.name.is_empty() || !self.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
@@ -161,13 +183,21 @@ impl FeatureClass {
         if c.len() != 6 || !c.chars().all(|c| c.is_ascii_hexdigit()) {
             return Err(format!("color `{}` must be #rrggbb", self.color));
         }
-        for (f, v) in [
-            ("layer_thickness_mm", self.layer_thickness_mm),
-            ("width_m", self.width_m),
-            ("min_width_mm", self.min_width_mm),
-        ] {
+        for (f, v) in [("layer_thickness_mm", self.layer_thickness_mm), ("width_m", self.width_m)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("{f} must be positive, got {v}"));
+            }
+        }
+        let w = self.min_printed_width_mm;
+        if !(w.is_finite() && (PAPER_MIN_WIDTH_MM..=20.0).contains(&w)) {
+            return Err(format!(
+                "min_printed_width_mm must be between {PAPER_MIN_WIDTH_MM} mm (the thinnest a piece survives \
+                 being taken off the bed) and 20 mm, got {w}"
+            ));
+        }
+        if let Some(c) = self.fit_offset_mm {
+            if !(c.is_finite() && (0.0..=2.0).contains(&c)) {
+                return Err(format!("fit_offset_mm must be between 0 and 2 mm, got {c}"));
             }
         }
         if !(self.indent_mm.is_finite() && self.indent_mm >= 0.0 && self.min_area_mm2 >= 0.0) {
@@ -193,7 +223,8 @@ fn class(name: &str, kind: FeatureKind, color: &str, tags: &[&str]) -> FeatureCl
         indent_mm: d_indent(),
         width_m: d_width(),
         widths_m: Default::default(),
-        min_width_mm: d_min_width(),
+        min_printed_width_mm: d_min_printed_width(),
+        fit_offset_mm: None,
         min_area_mm2: d_min_area(),
     }
 }

@@ -54,15 +54,23 @@ pub struct Config {
     #[serde(default = "default_feature_classes")]
     pub features: Vec<FeatureClass>,
     /// Class names in order of precedence where features of different classes
-    /// overlap (first wins). Empty: the class with the longest boundary along
-    /// the overlap wins.
+    /// overlap (first wins). Empty: those of water, waterways, railways,
+    /// roads, paths, buildings, residential, grass, forest that exist, in
+    /// this order (water keeps its lakes whole, a thin river whose area
+    /// cannot be printed shows as its waterway, roads and paths stay
+    /// continuous through the areas they cross). Among classes not listed,
+    /// the one with the longest boundary along the overlap wins.
     #[serde(default)]
     pub priorities: Vec<String>,
     /// Overlaps between features of different classes smaller than this (mm²)
     /// are dropped rather than decided by the priority rules.
     #[serde(default = "d_min_overlap")]
     pub min_overlap_mm2: f64,
-    /// Total clearance between parts that fit together, in mm (paper section 7).
+    /// Total clearance between two parts that meet, in mm (paper section 7):
+    /// a layer piece and its bed wall, two pieces of one layer, two base
+    /// pieces at a cut, a pillar and its socket. Each of the two gives up
+    /// half (0.4 mm: 0.2 mm a side). The paper's "0.4 mm for the boundary of
+    /// each piece" is 0.8 here. A class may set its own.
     #[serde(default = "d_offset")]
     pub fit_offset_mm: f64,
     /// Triangulation parameters.
@@ -84,6 +92,10 @@ pub struct Config {
     #[serde(default)]
     pub output: Output,
 }
+
+/// The precedence of the default classes where they overlap.
+pub const DEFAULT_PRIORITIES: [&str; 9] =
+    ["water", "waterways", "railways", "roads", "paths", "buildings", "residential", "grass", "forest"];
 
 /// The region: a lon/lat bounding box or a polygon.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -209,6 +221,11 @@ pub struct Segmentation {
     /// Parts of a layer smaller than this (mm²) cannot be printed and are dropped with a warning.
     #[serde(default = "d_min_printable")]
     pub min_printable_area_mm2: f64,
+    /// Islands of layer pieces with less volume than this (mm³) after the
+    /// fit offset are crumbs: left out with their beds, and counted. (Islands
+    /// smaller than a square of the class's `min_printed_width_mm` are too.)
+    #[serde(default = "d_min_volume")]
+    pub min_printable_volume_mm3: f64,
 }
 
 impl Default for Segmentation {
@@ -218,6 +235,7 @@ impl Default for Segmentation {
             translations: 10,
             min_piece_area_mm2: d_min_piece(),
             min_printable_area_mm2: d_min_printable(),
+            min_printable_volume_mm3: d_min_volume(),
         }
     }
 }
@@ -450,6 +468,9 @@ fn d_min_piece() -> f64 {
 fn d_min_printable() -> f64 {
     1.0
 }
+fn d_min_volume() -> f64 {
+    0.5
+}
 fn d_formats() -> Vec<Format> {
     vec![Format::Stl, Format::ThreeMf]
 }
@@ -537,6 +558,19 @@ impl Config {
         Ok(cfg)
     }
 
+    /// The precedence of classes where features overlap: `priorities`, or
+    /// the default order (see the field).
+    pub fn effective_priorities(&self) -> Vec<String> {
+        if !self.priorities.is_empty() {
+            return self.priorities.clone();
+        }
+        DEFAULT_PRIORITIES
+            .iter()
+            .filter(|n| self.features.iter().any(|c| c.name == **n))
+            .map(|n| n.to_string())
+            .collect()
+    }
+
     /// The model's name (the config file's stem unless set).
     pub fn name(&self) -> &str {
         self.name.as_deref().unwrap_or("model")
@@ -595,6 +629,7 @@ impl Config {
             ("printer.margin_mm", self.printer.margin_mm),
             ("segmentation.min_piece_area_mm2", self.segmentation.min_piece_area_mm2),
             ("segmentation.min_printable_area_mm2", self.segmentation.min_printable_area_mm2),
+            ("segmentation.min_printable_volume_mm3", self.segmentation.min_printable_volume_mm3),
             ("labels.margin_mm", self.labels.margin_mm),
             ("pack.spacing_mm", self.pack.spacing_mm),
             ("pillars.min_height_mm", self.pillars.min_height_mm),
@@ -618,6 +653,16 @@ impl Config {
                 ));
             }
             _ => {}
+        }
+        if self.fit_offset_mm > 2.0 {
+            return Err(bad(
+                "fit_offset_mm",
+                format!(
+                    "{} mm is more play than any printer needs: it is the total clearance between two pieces that \
+                     meet, each giving up half (0.2–0.6 mm is usual; print the fit-test coupon to find yours)",
+                    self.fit_offset_mm
+                ),
+            ));
         }
         if !(0.0..=1.0).contains(&self.pack.infill) {
             return Err(bad("pack.infill", format!("must be between 0 and 1, got {}", self.pack.infill)));

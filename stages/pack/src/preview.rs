@@ -3,7 +3,7 @@
 //! z-buffer. A software rasteriser, so the picture is the same on every
 //! machine; written as `OUT/preview.png`.
 
-use landscaper_design::Designed;
+use landscaper_design::DesignedPiece;
 
 use crate::PackError;
 
@@ -61,10 +61,10 @@ fn normalise(v: [f64; 3]) -> [f64; 3] {
 
 /// Renders the assembled model (pillars included: they stand under their
 /// shells) as PNG bytes, its longer side `max_px` pixels, on white.
-pub fn preview_png(designed: &Designed, max_px: u32) -> Result<Vec<u8>, PackError> {
+pub fn preview_png(pieces: &[&DesignedPiece], max_px: u32) -> Result<Vec<u8>, PackError> {
     let cam = Camera::new();
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for piece in &designed.pieces {
+    for piece in pieces {
         for &v in &piece.solid.vertices {
             let q = cam.project(v);
             for k in 0..2 {
@@ -85,7 +85,7 @@ pub fn preview_png(designed: &Designed, max_px: u32) -> Result<Vec<u8>, PackErro
     let light = normalise(LIGHT);
     let eye = cam.towards_camera();
     let to_px = |q: [f64; 3]| [(q[0] - lo[0] + margin) * scale, (hi[1] + margin - q[1]) * scale, q[2]];
-    for piece in &designed.pieces {
+    for piece in pieces {
         for t in &piece.solid.triangles {
             let p = t.map(|i| piece.solid.vertices[i as usize]);
             let e1 = [p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]];

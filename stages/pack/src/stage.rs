@@ -41,7 +41,11 @@ pub fn pack(designed: &Designed, params: &PackParams, progress: &dyn ProgressSin
         .enumerate()
         .map(|(i, p)| {
             if let Some(s) = designed.summary.not_manifold.iter().find(|s| s.code == p.code) {
-                return Err(format!("failed the mesh check: {}", s.reason));
+                return Err(format!(
+                    "failed the mesh check: {} (a Landscaper bug: please report it with the config; other \
+                     segmentation.rotations or translations cut the model elsewhere and may avoid it)",
+                    s.reason
+                ));
             }
             let (solid, footprint) = p.printed();
             let (area, perimeter) = area_perimeter(footprint);

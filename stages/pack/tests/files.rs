@@ -190,8 +190,9 @@ fn the_preview_shows_every_colour_shaded_and_is_deterministic() {
     let a = piece("A", "base", "red", [200, 30, 30], vec![rect(0.0, 0.0, 40.0, 40.0)], Plane(0.0, 0.0, 0.0), 10.0);
     let b = piece("B", "water", "blue", [30, 60, 200], vec![rect(50.0, 0.0, 40.0, 40.0)], Plane(0.0, 0.0, 0.0), 4.0);
     let d = designed(vec![a, b]);
-    let png = landscaper_pack::preview_png(&d, 400).unwrap();
-    assert_eq!(png, landscaper_pack::preview_png(&d, 400).unwrap(), "the same bytes every time");
+    let all: Vec<_> = d.pieces.iter().collect();
+    let png = landscaper_pack::preview_png(&all, 400).unwrap();
+    assert_eq!(png, landscaper_pack::preview_png(&all, 400).unwrap(), "the same bytes every time");
     let img = resvg::tiny_skia::Pixmap::decode_png(&png).unwrap();
     assert_eq!(img.width().max(img.height()), 400);
     let px: Vec<[u32; 3]> = img.data().chunks(4).map(|c| [c[0], c[1], c[2]].map(u32::from)).collect();

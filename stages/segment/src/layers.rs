@@ -63,7 +63,49 @@ pub fn layers(t: &Terrain, tri: &Triangulated, m: &Marked) -> Vec<Layer> {
         .collect()
 }
 
-/// Runs the segment stage.
+/// Removes from every piece what would print narrower than its layer's
+/// minimum width (a wedge where a grid line crosses a road at a shallow
+/// angle, a short neck the opening of the layer kept as a corner), and the
+/// same from its layer's area, so no bed is cut there.
+/// Pieces left with nothing are dropped. Returns what went, per layer.
+fn thin_cuts(
+    layers: &mut [crate::Layer],
+    segmented: &mut crate::Segmented,
+    p: &SegParams,
+) -> Vec<landscaper_model::width::Thinned> {
+    use geo::{Area, BooleanOps};
+    use landscaper_model::width::{printed_thin, Thinned};
+    use rayon::prelude::*;
+    let widths: Vec<Option<[f64; 2]>> = layers.iter().map(|l| p.min_width_mm.get(&l.name).copied()).collect();
+    let thin: Vec<MultiPolygon<f64>> = segmented
+        .pieces
+        .par_iter()
+        .map(|piece| widths[piece.layer].map_or(MultiPolygon(Vec::new()), |[w, c]| printed_thin(&piece.area, w, c)))
+        .collect();
+    let mut per_layer: Vec<Vec<Polygon<f64>>> = vec![Vec::new(); layers.len()];
+    let mut out = vec![Thinned::default(); layers.len()];
+    for (piece, t) in segmented.pieces.iter_mut().zip(thin) {
+        if t.0.is_empty() {
+            continue;
+        }
+        out[piece.layer].parts += t.0.len();
+        out[piece.layer].area_mm2 += t.unsigned_area();
+        piece.area = piece.area.difference(&t);
+        piece.area_mm2 = piece.area.unsigned_area();
+        per_layer[piece.layer].extend(t.0);
+    }
+    segmented.pieces.retain(|piece| piece.area_mm2 > 0.0);
+    for (l, t) in layers.iter_mut().zip(per_layer) {
+        if !t.is_empty() {
+            l.area = l.area.difference(&MultiPolygon(t));
+        }
+    }
+    out
+}
+
+/// Runs the segment stage: the layers without their parts narrower than
+/// their minimum width (`p.min_width_mm`) and their polygons smaller than
+/// `p.min_printable_area_mm2` (so no bed is cut for them), cut into pieces.
 pub fn run(
     t: &Terrain,
     tri: &Triangulated,
@@ -71,8 +113,47 @@ pub fn run(
     p: &SegParams,
     progress: &dyn ProgressSink,
 ) -> Result<SegmentOutput, SegError> {
-    let layers = layers(t, tri, m);
-    let segmented = segment(&layers, p, progress)?;
+    use geo::Area;
+    use landscaper_model::width::{remove_thin, Thinned};
+    use rayon::prelude::*;
+    let mut layers = layers(t, tri, m);
+    let thinned: Vec<(Thinned, usize)> = layers
+        .par_iter_mut()
+        .map(|l| {
+            // (Ingest removed what is too thin of each feature; here what
+            // the overlaps between features leave too thin.)
+            let t = match p.min_width_mm.get(&l.name) {
+                Some(&[w, c]) => {
+                    let (a, t) = remove_thin(&l.area, w + c);
+                    l.area = a;
+                    t
+                }
+                None => Thinned::default(),
+            };
+            let n = l.area.0.len();
+            l.area.0.retain(|poly| poly.unsigned_area() >= p.min_printable_area_mm2.max(0.0));
+            (t, n - l.area.0.len())
+        })
+        .collect();
+    let mut segmented = segment(&layers, p, progress)?;
+    let cut = thin_cuts(&mut layers, &mut segmented, p);
+    for (((s, (t, small)), l), c) in segmented.layers.iter_mut().zip(thinned).zip(&layers).zip(cut) {
+        let t = Thinned { parts: t.parts + c.parts, area_mm2: t.area_mm2 + c.area_mm2 };
+        s.thin_parts = t.parts;
+        s.thin_mm2 = t.area_mm2;
+        s.dropped_components += small;
+        if t.parts > 0 {
+            tracing::warn!(
+                layer = %l.name,
+                parts = t.parts,
+                area_mm2 = format!("{:.2}", t.area_mm2),
+                "removed parts narrower than the layer's minimum printed width plus its clearance"
+            );
+        }
+        if small > 0 {
+            tracing::warn!(layer = %l.name, dropped = small, "dropped features smaller than the printable minimum");
+        }
+    }
     Ok(SegmentOutput { layers, segmented })
 }
 

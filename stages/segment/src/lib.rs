@@ -43,7 +43,7 @@ use landscaper_model::progress::ProgressSink;
 use serde::{Deserialize, Serialize};
 
 /// Format version of [`Segmented`]; bump when the output changes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 4;
 
 /// Parameters of the stage.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -61,6 +61,13 @@ pub struct SegParams {
     pub min_piece_area_mm2: f64,
     /// Whole feature polygons smaller than this are dropped (and counted), mm².
     pub min_printable_area_mm2: f64,
+    /// Per named layer, its minimum printed width and its clearance (mm):
+    /// [`run`] removes the parts of the layer narrower than their sum
+    /// before cutting it, and the parts of each piece that would print
+    /// narrower after giving up half the clearance. Layers not named keep
+    /// all their parts.
+    #[serde(default)]
+    pub min_width_mm: std::collections::BTreeMap<String, [f64; 2]>,
 }
 
 impl Default for SegParams {
@@ -75,6 +82,7 @@ impl Default for SegParams {
             translations: 10,
             min_piece_area_mm2: 25.0,
             min_printable_area_mm2: 1.0,
+            min_width_mm: Default::default(),
         }
     }
 }
@@ -147,6 +155,13 @@ pub struct LayerSummary {
     pub configurations: usize,
     /// Feature polygons dropped as smaller than the printable minimum.
     pub dropped_components: usize,
+    /// Parts of the layer removed by [`run`] as narrower than its minimum
+    /// width (necks, slivers at the region's edge), and their area in mm².
+    #[serde(default)]
+    pub thin_parts: usize,
+    /// See `thin_parts`.
+    #[serde(default)]
+    pub thin_mm2: f64,
 }
 
 /// The stage's output.
@@ -322,6 +337,8 @@ fn one_layer(
         smallest_piece_mm2: out.iter().map(|p| p.area_mm2).fold(f64::INFINITY, f64::min),
         configurations: configs,
         dropped_components: dropped,
+        thin_parts: 0,
+        thin_mm2: 0.0,
     };
     let summary =
         LayerSummary { smallest_piece_mm2: if out.is_empty() { 0.0 } else { summary.smallest_piece_mm2 }, ..summary };

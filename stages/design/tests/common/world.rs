@@ -48,6 +48,7 @@ pub fn params(offset: f64) -> DesignParams {
     water.thickness_mm = 1.2;
     DesignParams {
         fit_offset_mm: offset,
+        min_volume_mm3: 0.5,
         styles: vec![
             LayerStyle::new("base", "PLA white", [240, 240, 240]),
             water,
@@ -92,6 +93,20 @@ pub fn pinched_world() -> (Terrain, Triangulated, SegmentOutput) {
             (0, mp(rect(20.0, 60.0, 40.0, 80.0))),
             (2, mp(rect(40.0, 40.0, 45.0, 60.0))),
         ],
+    );
+    stages(t, Bed::Rectangle([200.0, 250.0]))
+}
+
+/// [`world`] with a lake of 1.1 × 1.1 mm: after giving up half the 0.4 mm
+/// clearance on every side it is 0.7 mm wide, less than the minimum 0.8 mm
+/// square, a crumb.
+pub fn crumb_world() -> (Terrain, Triangulated, SegmentOutput) {
+    let g = grid(30, 30, 4.0, [-8.0, -8.0], |x, y| bumpy(x, y, 0.05) + 2.0);
+    let t = terrain(
+        rect(0.0, 0.0, 100.0, 100.0),
+        g,
+        &["water", "buildings", "forest"],
+        vec![(0, mp(rect(20.0, 20.0, 45.0, 45.0))), (0, mp(rect(70.0, 20.0, 71.1, 21.1)))],
     );
     stages(t, Bed::Rectangle([200.0, 250.0]))
 }
