@@ -184,6 +184,16 @@ fn check_config(cfg: Config, slice: Slice) {
                 assert!(outside < 1e-6, "{} lies {outside} mm² outside its bed", piece.code);
             }
             let slack = UM + piece.pinch_shrink_mm;
+            // Where design left out a part that would print too thin or
+            // small (a crumb), the edge of what is left may lie deeper.
+            let removed = match (li > 0, seg.segmented.pieces.iter().find(|s| s.code == piece.code)) {
+                (true, Some(s)) => {
+                    let want = landscaper_design::offset::shrink(&s.area, off / 2.0);
+                    let gone = want.difference(&piece.footprint);
+                    SegGrid::new(segs(&MultiPolygon(gone.0.into_iter().filter(|g| g.unsigned_area() > 1e-6).collect())))
+                }
+                _ => SegGrid::new(Vec::new()),
+            };
             for r in rings(&piece.footprint) {
                 for c in &r.0 {
                     let q = [c.x, c.y];
@@ -199,8 +209,9 @@ fn check_config(cfg: Config, slice: Slice) {
                     let edge = wall.min(owned.others(q, i, off + 1.0, &mut scratch) / 2.0);
                     let half = off / 2.0;
                     assert!(edge >= half - UM, "{} at {q:?}: {edge} mm inside, not {half}", piece.code);
+                    let crumb = removed.distance_within(q, UM, &mut scratch).is_some();
                     assert!(
-                        edge <= half + TOLERANCE_MM + slack || edge == f64::INFINITY,
+                        edge <= half + TOLERANCE_MM + slack || edge == f64::INFINITY || crumb,
                         "{} at {q:?}: {edge} mm inside, not {half}",
                         piece.code
                     );

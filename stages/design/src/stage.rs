@@ -269,9 +269,10 @@ struct Foot {
     gone: Vec<Polygon<f64>>,
 }
 
-/// The footprint of `piece` after its offset. A layer piece's islands
-/// smaller than a square of the layer's minimum width, or with less volume
-/// than `p.min_volume_mm3`, are crumbs and dropped.
+/// The footprint of `piece` after its offset. A layer piece's parts that
+/// print narrower than the layer's minimum width, and its islands smaller
+/// than a square of that width or with less volume than
+/// `p.min_volume_mm3`, are crumbs and dropped.
 fn foot(piece: &Piece, t: &Terrain, style: &LayerStyle, p: &DesignParams) -> Foot {
     if piece.layer == 0 {
         let (footprint, slivers) = base_footprint(&piece.area, &t.region, p.fit_offset_mm);
@@ -283,6 +284,10 @@ fn foot(piece: &Piece, t: &Terrain, style: &LayerStyle, p: &DesignParams) -> Foo
     for poly in &piece.area.0 {
         let (parts, slivers) = layer_footprint(&MultiPolygon(vec![poly.clone()]), c);
         f.slivers += slivers;
+        // What still prints too thin (segment removed almost all of it from
+        // the outlines; the rest is a few micrometres off) is a crumb too.
+        let (parts, thin) = landscaper_model::width::remove_thin(&parts, style.min_width_mm);
+        f.crumbs += thin.parts;
         let (keep, crumbs): (Vec<_>, Vec<_>) = parts.0.into_iter().partition(|q| {
             let a = q.unsigned_area();
             a >= min_area && a * style.thickness_mm >= p.min_volume_mm3
