@@ -287,7 +287,6 @@ fn foot(piece: &Piece, t: &Terrain, style: &LayerStyle, p: &DesignParams) -> Foo
         // What still prints too thin (segment removed almost all of it from
         // the outlines; the rest is a few micrometres off) is a crumb too.
         let (parts, thin) = landscaper_model::width::remove_thin(&parts, style.min_width_mm);
-        f.crumbs += thin.parts;
         let (keep, crumbs): (Vec<_>, Vec<_>) = parts.0.into_iter().partition(|q| {
             let a = q.unsigned_area();
             a >= min_area && a * style.thickness_mm >= p.min_volume_mm3
@@ -296,7 +295,7 @@ fn foot(piece: &Piece, t: &Terrain, style: &LayerStyle, p: &DesignParams) -> Foo
             f.gone.push(poly.clone());
             f.crumbs += 1;
         } else {
-            f.crumbs += crumbs.len();
+            f.crumbs += crumbs.len() + thin.parts;
         }
         f.footprint.0.extend(keep);
     }
