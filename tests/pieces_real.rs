@@ -66,6 +66,27 @@ impl Owned {
     }
 }
 
+/// Every layer piece prints at least its class's minimum width: an
+/// opening at (width − 0.02 mm) / 2 takes at most 1 % of it, its rounded
+/// convex corners aside.
+fn assert_min_width(cfg: &Config, layer: &str, pieces: &[&DesignedPiece]) {
+    let Some(class) = cfg.features.iter().find(|c| c.name == layer) else { return };
+    for piece in pieces {
+        let thin = landscaper_model::width::thin_parts(&piece.footprint, class.min_printed_width_mm);
+        let (t, a) = (thin.unsigned_area(), piece.footprint.unsigned_area());
+        assert!(t <= 0.01 * a, "{}: {t:.3} of {a:.3} mm² narrower than {} mm", piece.code, class.min_printed_width_mm);
+    }
+}
+
+/// The edges of what design left out of a layer piece as too thin or small
+/// (a crumb), where what is left may lie deeper than half the clearance.
+fn crumb_edges(seg: &SegmentOutput, piece: &DesignedPiece, off: f64) -> SegGrid {
+    let Some(s) = seg.segmented.pieces.iter().find(|s| s.code == piece.code) else { return SegGrid::new(Vec::new()) };
+    let want = landscaper_design::offset::shrink(&s.area, off / 2.0);
+    let gone = want.difference(&piece.footprint);
+    SegGrid::new(segs(&MultiPolygon(gone.0.into_iter().filter(|g| g.unsigned_area() > 1e-6).collect())))
+}
+
 /// Which session files PrusaSlicer slices.
 #[derive(Clone, Copy, PartialEq)]
 enum Slice {
@@ -162,21 +183,7 @@ fn check_config(cfg: Config, slice: Slice) {
                 assert!(o < 1e-6, "{} and {} overlap by {o} mm²", pieces[i].code, pieces[j].code);
             }
         }
-        // Every layer piece prints at least its minimum width: an opening
-        // at (width − 0.02 mm) / 2 takes at most 1 % of it, its rounded
-        // convex corners aside.
-        if let Some(class) = cfg.features.iter().find(|c| c.name == layer.name) {
-            for piece in &pieces {
-                let thin = landscaper_model::width::thin_parts(&piece.footprint, class.min_printed_width_mm);
-                let (t, a) = (thin.unsigned_area(), piece.footprint.unsigned_area());
-                assert!(
-                    t <= 0.01 * a,
-                    "{}: {t:.3} of {a:.3} mm² narrower than {} mm",
-                    piece.code,
-                    class.min_printed_width_mm
-                );
-            }
-        }
+        assert_min_width(&cfg, &layer.name, &pieces);
         let bed = SegGrid::new(if li == 0 { segs(&MultiPolygon(vec![region.clone()])) } else { segs(&layer.area) });
         for (i, piece) in pieces.iter().enumerate() {
             if li > 0 {
@@ -184,16 +191,7 @@ fn check_config(cfg: Config, slice: Slice) {
                 assert!(outside < 1e-6, "{} lies {outside} mm² outside its bed", piece.code);
             }
             let slack = UM + piece.pinch_shrink_mm;
-            // Where design left out a part that would print too thin or
-            // small (a crumb), the edge of what is left may lie deeper.
-            let removed = match (li > 0, seg.segmented.pieces.iter().find(|s| s.code == piece.code)) {
-                (true, Some(s)) => {
-                    let want = landscaper_design::offset::shrink(&s.area, off / 2.0);
-                    let gone = want.difference(&piece.footprint);
-                    SegGrid::new(segs(&MultiPolygon(gone.0.into_iter().filter(|g| g.unsigned_area() > 1e-6).collect())))
-                }
-                _ => SegGrid::new(Vec::new()),
-            };
+            let removed = if li > 0 { crumb_edges(seg, piece, off) } else { SegGrid::new(Vec::new()) };
             for r in rings(&piece.footprint) {
                 for c in &r.0 {
                     let q = [c.x, c.y];

@@ -12,7 +12,8 @@
 //! to the footprint triangulation as constraints ([`Beds::edges`]), while the
 //! layers' own outlines are the terrain's edges already.
 
-use geo_types::{MultiPolygon, Polygon};
+use geo_types::MultiPolygon;
+use rayon::prelude::*;
 
 use crate::seggrid::{Seg, SegGrid};
 
@@ -122,7 +123,7 @@ impl<'a> Beds<'a> {
         }
         // (No band at all without a clearance: the beds are the layers.)
         let grown_areas: Vec<MultiPolygon<f64>> = beds
-            .iter()
+            .par_iter()
             .map(|b| {
                 if b.grow_mm > 0.0 {
                     crate::offset::grow(b.area, b.grow_mm + BAND_TOLERANCE_MM)
@@ -131,15 +132,7 @@ impl<'a> Beds<'a> {
                 }
             })
             .collect();
-        let mut all: Vec<Polygon<f64>> = Vec::new();
-        for g in &grown_areas {
-            all.extend(g.0.iter().cloned());
-        }
-        let union = match grown_areas.iter().filter(|g| !g.0.is_empty()).count() {
-            0 => MultiPolygon(Vec::new()),
-            1 => grown_areas.iter().find(|g| !g.0.is_empty()).cloned().unwrap_or(MultiPolygon(Vec::new())),
-            _ => geo::unary_union(all.iter()),
-        };
+        let union = geo::unary_union(grown_areas.iter().flat_map(|g| g.0.iter()));
         let union = geo::Simplify::simplify(&union, BAND_TOLERANCE_MM);
         let deepest = (0..beds.len()).max_by(|&a, &b| beds[a].indent_mm.total_cmp(&beds[b].indent_mm).then(b.cmp(&a)));
         Beds {
@@ -152,11 +145,6 @@ impl<'a> Beds<'a> {
             indents,
             level,
         }
-    }
-
-    /// No beds at all.
-    pub fn none() -> Beds<'a> {
-        Beds::new(&[])
     }
 
     /// The indent (mm) of each level; level 0 is no bed.

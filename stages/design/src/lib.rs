@@ -12,7 +12,8 @@
 //!   feature layers ([`extrude_stepped`]); [`offset`]: the fit offsets.
 //! * [`shell`]: thin shells on pillars for tall base pieces (§7.2);
 //!   [`measure`]: a solid's measures for print estimates.
-//! * [`stage`]: the stage function [`design`].
+//! * [`stage`]: the stage function [`design`]; [`types`]: what it hands on;
+//!   `piece.rs`: one segment piece made into its solids.
 //! * [`check`]: the project's mesh checker, run on every output piece.
 //! * [`stl`] and [`threemf`]: the output formats.
 
@@ -35,6 +36,7 @@ pub mod stepped;
 pub mod stl;
 pub mod threemf;
 pub mod tin;
+pub mod types;
 pub mod weld;
 
 pub use beds::{Bed, Beds};
@@ -42,12 +44,13 @@ pub use check::{check, MeshReport};
 pub use measure::{measure, Measures};
 pub use shell::PillarParams;
 pub use solid::{extrude, ExtrudeOptions, Flat, Offset, Solid, Surface};
-pub use stage::{
-    design, DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, PieceKind, Replaced, SkippedPiece,
-    PILLAR_LAYER, VERSION,
-};
+pub use stage::{design, VERSION};
 pub use stepped::{extrude_base, extrude_stepped, Under};
 pub use tin::TinSurface;
+pub use types::{
+    DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, Lying, PieceKind, Replaced, SkippedPiece,
+    PILLAR_LAYER,
+};
 
 /// Why a solid could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

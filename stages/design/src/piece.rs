@@ -13,9 +13,9 @@ use crate::measure::measure;
 use crate::offset::shrink;
 use crate::shell::ShellJob;
 use crate::solid::{extrude_with_pockets, ExtrudeOptions, Offset, Solid};
-use crate::stage::{DesignParams, DesignedPiece, LayerStyle, Lying, PieceKind, Replaced, SkippedPiece, PILLAR_LAYER};
 use crate::stepped::extrude_stepped_labelled;
 use crate::tin::TinSurface;
+use crate::types::{DesignParams, DesignedPiece, LayerStyle, Lying, PieceKind, Replaced, SkippedPiece, PILLAR_LAYER};
 use crate::DesignError;
 
 /// A print layer (mm), the unit of the engraving depth of thin pieces.

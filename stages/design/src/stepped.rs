@@ -75,24 +75,20 @@ pub fn extrude_stepped_labelled(
     extrude_base(footprint, tin, beds, min_thickness_mm, Under::Flat(label))
 }
 
-/// A base solid: `footprint` extruded from `under` up to the terrain `tin`,
-/// lowered by the indent of whichever of `beds` covers each point. Also
-/// returns whether the code of [`Under::Flat`] was cut (always true for a
-/// shell). Errors as [`extrude_stepped`], and if a boss of a shell reaches
-/// the footprint's boundary.
-pub fn extrude_base(
+/// The footprint's constrained triangulation: its cleaned rings, with the
+/// terrain's edges, the beds' outer boundary (where the top steps down off
+/// the terrain) and a shell's boss outlines as constraints.
+fn fine_triangulation(
     footprint: &Polygon<f64>,
     tin: &TinSurface,
     beds: &Beds,
-    min_thickness_mm: f64,
-    under: Under,
-) -> Result<(Solid, bool), DesignError> {
+    under: &Under,
+) -> Result<crate::planar::Planar, DesignError> {
     let rings = crate::footprint::clean(footprint)?;
     let (lo, hi) = crate::footprint::bounds(rings[0].iter().map(|p| [p[0], p[1]]));
     let mut lines = Vec::new();
     tin.breaklines(lo, hi, &mut lines);
     let cut = crate::cut::cut(&rings, &lines);
-    // The beds' outer boundary: where the top steps down off the terrain.
     let mut edges: Vec<Seg> = Vec::new();
     beds.edges(lo, hi, &mut edges);
     let (rings, segments) = if edges.is_empty() {
@@ -109,6 +105,22 @@ pub fn extrude_base(
     if fine.triangles.is_empty() {
         return Err(DesignError::Triangulation("the footprint triangulation is empty".into()));
     }
+    Ok(fine)
+}
+
+/// A base solid: `footprint` extruded from `under` up to the terrain `tin`,
+/// lowered by the indent of whichever of `beds` covers each point. Also
+/// returns whether the code of [`Under::Flat`] was cut (always true for a
+/// shell). Errors as [`extrude_stepped`], and if a boss of a shell reaches
+/// the footprint's boundary.
+pub fn extrude_base(
+    footprint: &Polygon<f64>,
+    tin: &TinSurface,
+    beds: &Beds,
+    min_thickness_mm: f64,
+    under: Under,
+) -> Result<(Solid, bool), DesignError> {
+    let fine = fine_triangulation(footprint, tin, beds, &under)?;
     let indents = beds.indents();
     // The bed (and level) of every triangle, by its centroid.
     let mut scratch = Vec::new();

@@ -155,25 +155,7 @@ pub(crate) fn classify(
                             *s.skipped.entry("smaller than min_area_mm2".into()).or_insert(0) += 1;
                             continue;
                         }
-                        let clipped = if c.kind == FeatureKind::Building {
-                            match widen(&clipped, c.min_outline_mm) {
-                                Some(w) => {
-                                    s.widened += 1;
-                                    w.intersection(&region_mp).orient(geo::orient::Direction::Default)
-                                }
-                                None => clipped,
-                            }
-                        } else {
-                            clipped
-                        };
-                        let (grown, thin) = landscaper_model::width::widen_thin(&clipped, c.min_outline_mm);
-                        let clipped = if thin.parts > 0 {
-                            grown.intersection(&region_mp).orient(geo::orient::Direction::Default)
-                        } else {
-                            clipped
-                        };
-                        s.thin_parts += thin.parts as u64;
-                        s.thin_mm2 += thin.area_mm2;
+                        let clipped = printable_width(clipped, c, &region_mp, &mut s);
                         let a = clipped.unsigned_area();
                         let attrs = KEPT_ATTRS
                             .iter()
@@ -236,6 +218,30 @@ pub(crate) fn classify(
         summaries.insert(c.name.clone(), s);
     }
     (features, summaries)
+}
+
+/// `area` (a feature of class `c`, clipped to the region) made at least the
+/// class's minimum outline wide: a narrow building grown as a whole
+/// ([`widen`]), then the thin parts of any area widened
+/// ([`landscaper_model::width::widen_thin`]), clipped to the region again.
+fn printable_width(
+    area: MultiPolygon<f64>,
+    c: &crate::stage::ClassSelect,
+    region: &MultiPolygon<f64>,
+    s: &mut ClassSummary,
+) -> MultiPolygon<f64> {
+    let building = (c.kind == FeatureKind::Building).then(|| widen(&area, c.min_outline_mm)).flatten();
+    s.widened += building.is_some() as u64;
+    let grew = building.is_some();
+    let area = building.unwrap_or(area);
+    let (area, thin) = landscaper_model::width::widen_thin(&area, c.min_outline_mm);
+    s.thin_parts += thin.parts as u64;
+    s.thin_mm2 += thin.area_mm2;
+    if grew || thin.parts > 0 {
+        area.intersection(region).orient(geo::orient::Direction::Default)
+    } else {
+        area
+    }
 }
 
 /// The angle (radians) each segment of a path's round joins and caps spans.
