@@ -192,6 +192,8 @@ fn removed(seg: &landscaper_segment::SegmentOutput, d: &landscaper_design::Desig
             thin_parts: l.thin_parts,
             thin_mm2: l.thin_mm2,
             small_features: l.dropped_components,
+            merged_parts: l.merged_parts,
+            merged_mm2: l.merged_mm2,
             crumb_pieces: d.summary.skipped.iter().filter(|s| layer_of(&s.code) == Some(i)).count(),
             crumb_islands: d.summary.crumbs_per_layer.get(&l.name).map_or(0, |c| c.0),
             crumb_mm2: d.summary.crumbs_per_layer.get(&l.name).map_or(0.0, |c| c.1),

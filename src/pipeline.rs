@@ -152,6 +152,12 @@ pub fn segment_params(cfg: &Config) -> SegParams {
             .iter()
             .map(|c| (c.name.clone(), [c.min_printed_width_mm, c.clearance_mm(cfg.fit_offset_mm)]))
             .collect(),
+        keep_outline: cfg
+            .features
+            .iter()
+            .filter(|c| c.kind == landscaper_model::classes::FeatureKind::Building)
+            .map(|c| c.name.clone())
+            .collect(),
     }
 }
 

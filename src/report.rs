@@ -42,6 +42,11 @@ pub struct Removed {
     pub thin_mm2: f64,
     /// Features smaller than `segmentation.min_printable_area_mm2`.
     pub small_features: usize,
+    /// Thin or small parts given to the neighbouring layer they shared the
+    /// longest boundary with (not lost from the model), and their area (mm²).
+    pub merged_parts: usize,
+    /// See `merged_parts`.
+    pub merged_mm2: f64,
     /// Whole pieces that were crumbs (nothing printable left after the
     /// offset), islands of kept pieces dropped as crumbs, and the area
     /// (mm², before the offset) of all of them.
@@ -54,7 +59,7 @@ pub struct Removed {
 
 impl Removed {
     fn is_empty(&self) -> bool {
-        self.thin_parts + self.small_features + self.crumb_pieces + self.crumb_islands == 0
+        self.thin_parts + self.small_features + self.crumb_pieces + self.crumb_islands + self.merged_parts == 0
     }
 }
 
@@ -159,8 +164,16 @@ impl Report {
         for r in self.removed.iter().filter(|r| !r.is_empty()) {
             s.push_str(&format!(
                 "left out of {}: {} thin part(s) ({:.1} mm²), {} small feature(s), {} crumb piece(s) and {} crumb \
-                 island(s) ({:.1} mm²)\n",
-                r.layer, r.thin_parts, r.thin_mm2, r.small_features, r.crumb_pieces, r.crumb_islands, r.crumb_mm2
+                 island(s) ({:.1} mm²); {} part(s) ({:.1} mm²) given to neighbouring layers\n",
+                r.layer,
+                r.thin_parts,
+                r.thin_mm2,
+                r.small_features,
+                r.crumb_pieces,
+                r.crumb_islands,
+                r.crumb_mm2,
+                r.merged_parts,
+                r.merged_mm2
             ));
         }
         if !self.unplaced.is_empty() {

@@ -9,6 +9,7 @@ use landscaper_model::{ProgressSink, Terrain};
 use landscaper_triangulate::Triangulated;
 use serde::{Deserialize, Serialize};
 
+use crate::slivers::{eliminate, Rule};
 use crate::{segment, Layer, SegError, SegParams, Segmented};
 
 /// The output of the segment stage: the layers that were cut, and the pieces.
@@ -103,9 +104,10 @@ fn thin_cuts(
     out
 }
 
-/// Runs the segment stage: the layers without their parts narrower than
-/// their minimum width (`p.min_width_mm`) and their polygons smaller than
-/// `p.min_printable_area_mm2` (so no bed is cut for them), cut into pieces.
+/// Runs the segment stage: the layers with their parts narrower than their
+/// minimum width (`p.min_width_mm`) and their polygons smaller than
+/// `p.min_printable_area_mm2` given to a neighbour or removed (so no bed is
+/// cut for them; see [`eliminate`]), cut into pieces.
 pub fn run(
     t: &Terrain,
     tri: &Triangulated,
@@ -113,35 +115,25 @@ pub fn run(
     p: &SegParams,
     progress: &dyn ProgressSink,
 ) -> Result<SegmentOutput, SegError> {
-    use geo::Area;
-    use landscaper_model::width::{remove_thin, Thinned};
-    use rayon::prelude::*;
+    use landscaper_model::width::Thinned;
     let mut layers = layers(t, tri, m);
-    let thinned: Vec<(Thinned, usize)> = layers
-        .par_iter_mut()
-        .map(|l| {
-            // (Ingest removed what is too thin of each feature; here what
-            // the overlaps between features leave too thin.)
-            let t = match p.min_width_mm.get(&l.name) {
-                Some(&[w, c]) => {
-                    let (a, t) = remove_thin(&l.area, w + c);
-                    l.area = a;
-                    t
-                }
-                None => Thinned::default(),
-            };
-            let n = l.area.0.len();
-            l.area.0.retain(|poly| poly.unsigned_area() >= p.min_printable_area_mm2.max(0.0));
-            (t, n - l.area.0.len())
-        })
+    let rules: Vec<Rule> = layers
+        .iter()
+        .map(|l| Rule { min_width_mm: p.min_width_mm.get(&l.name).copied(), takes: !p.keep_outline.contains(&l.name) })
         .collect();
+    // (Ingest widened what is too thin of each feature; here what the
+    // overlaps between features leave too thin.)
+    let losses = eliminate(&mut layers, &rules, p.min_printable_area_mm2.max(0.0));
     let mut segmented = segment(&layers, p, progress)?;
     let cut = thin_cuts(&mut layers, &mut segmented, p);
-    for (((s, (t, small)), l), c) in segmented.layers.iter_mut().zip(thinned).zip(&layers).zip(cut) {
-        let t = Thinned { parts: t.parts + c.parts, area_mm2: t.area_mm2 + c.area_mm2 };
+    for (((s, lost), l), c) in segmented.layers.iter_mut().zip(losses).zip(&layers).zip(cut) {
+        let t = Thinned { parts: lost.thin.parts + c.parts, area_mm2: lost.thin.area_mm2 + c.area_mm2 };
+        let small = lost.small.parts;
         s.thin_parts = t.parts;
         s.thin_mm2 = t.area_mm2;
         s.dropped_components += small;
+        s.merged_parts = lost.merged.parts;
+        s.merged_mm2 = lost.merged.area_mm2;
         if t.parts > 0 {
             tracing::warn!(
                 layer = %l.name,

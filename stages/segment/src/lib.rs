@@ -8,6 +8,7 @@
 //! * `cut.rs` — the exact cut of the chosen configuration, adjacency,
 //! * `merge.rs` — post-processing (section 5.2) and grouping of small pieces,
 //! * `fit.rs` — fit tests and placement on the bed,
+//! * `slivers.rs` — thin and small parts of a layer given to a neighbour,
 //! * `svg.rs` — the picture of the cut.
 //!
 //! Choices: cells are the largest square in the bed less margin (rectangle:
@@ -26,6 +27,7 @@ mod geom;
 mod layers;
 mod merge;
 mod search;
+mod slivers;
 mod svg;
 
 pub use fit::Fit;
@@ -43,7 +45,7 @@ use landscaper_model::progress::ProgressSink;
 use serde::{Deserialize, Serialize};
 
 /// Format version of [`Segmented`]; bump when the output changes.
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 /// Parameters of the stage.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -68,6 +70,10 @@ pub struct SegParams {
     /// all their parts.
     #[serde(default)]
     pub min_width_mm: std::collections::BTreeMap<String, [f64; 2]>,
+    /// Named layers that keep their outline: they take no slivers of their
+    /// neighbours (buildings).
+    #[serde(default)]
+    pub keep_outline: std::collections::BTreeSet<String>,
 }
 
 impl Default for SegParams {
@@ -83,6 +89,7 @@ impl Default for SegParams {
             min_piece_area_mm2: 25.0,
             min_printable_area_mm2: 1.0,
             min_width_mm: Default::default(),
+            keep_outline: Default::default(),
         }
     }
 }
@@ -162,6 +169,13 @@ pub struct LayerSummary {
     /// See `thin_parts`.
     #[serde(default)]
     pub thin_mm2: f64,
+    /// Parts of the layer (too thin or too small) given to the neighbouring
+    /// layer they shared the longest boundary with, and their area in mm².
+    #[serde(default)]
+    pub merged_parts: usize,
+    /// See `merged_parts`.
+    #[serde(default)]
+    pub merged_mm2: f64,
 }
 
 /// The stage's output.
@@ -339,6 +353,8 @@ fn one_layer(
         dropped_components: dropped,
         thin_parts: 0,
         thin_mm2: 0.0,
+        merged_parts: 0,
+        merged_mm2: 0.0,
     };
     let summary =
         LayerSummary { smallest_piece_mm2: if out.is_empty() { 0.0 } else { summary.smallest_piece_mm2 }, ..summary };
