@@ -110,3 +110,19 @@ fn clearances_and_widths_out_of_range() {
     // The bed width of earlier versions is gone: its meaning changed.
     fails_with(&class(r#""min_width_mm": 1.2"#), "check", &["unknown field `min_width_mm`", "min_printed_width_mm"]);
 }
+
+/// Work a build cannot finish is a config error before anything is read:
+/// these once aborted with an allocation failure (exit 134) or ran for hours.
+#[test]
+fn work_beyond_the_limits() {
+    let with = |extra: &str| OK.replace("\"inputs\"", &format!("{extra}, \"inputs\""));
+    let rotations = with(r#""segmentation": { "rotations": 4294967295 }"#);
+    fails_with(&rotations, "check", &["segmentation.rotations", "4294967295", "more than 90"]);
+    let translations = with(r#""segmentation": { "translations": 1000 }"#);
+    fails_with(&translations, "check", &["segmentation.translations", "more than 50"]);
+    let both = with(r#""segmentation": { "rotations": 90, "translations": 50 }"#);
+    fails_with(&both, "check", &["225000 grid configurations", "lower rotations or translations"]);
+    fails_with(&with(r#""scale": 1"#), "check", &["scale", "at most 10 m a side", "use a scale of 1:"]);
+    // The same for build, before any input is read.
+    fails_with(&with(r#""scale": 1"#), "build", &["at most 10 m a side"]);
+}

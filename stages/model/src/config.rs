@@ -35,7 +35,8 @@ pub struct Config {
     /// zone of the region's centre.
     #[serde(default)]
     pub crs: Option<String>,
-    /// The scale denominator N of 1:N (10000 means 1 mm on the model is 10 m).
+    /// The scale denominator N of 1:N (10000 means 1 mm on the model is 10 m);
+    /// the model may be at most 10 m on a side.
     #[serde(default = "d_scale")]
     pub scale: f64,
     /// Vertical exaggeration: heights are multiplied by this on top of the scale.
@@ -209,11 +210,14 @@ impl Default for Triangulation {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Segmentation {
-    /// Number of rotations searched in [0, π/4].
+    /// Number of rotations searched in [0, π/4] (1 to 90; with the
+    /// translations at most 50,000 configurations).
     #[serde(default = "d_ten")]
+    #[schemars(range(min = 1, max = 90))]
     pub rotations: u32,
-    /// Number of translations searched along each grid axis in [0, 1).
+    /// Number of translations searched along each grid axis in [0, 1) (1 to 50).
     #[serde(default = "d_ten")]
+    #[schemars(range(min = 1, max = 50))]
     pub translations: u32,
     /// Smallest piece area in mm² (unless the feature itself is smaller).
     #[serde(default = "d_min_piece")]
@@ -682,6 +686,7 @@ impl Config {
         if self.segmentation.rotations == 0 || self.segmentation.translations == 0 {
             return Err(bad("segmentation", "rotations and translations must be at least 1".into()));
         }
+        crate::limits::check(self).map_err(|(field, m)| bad(field, m))?;
         if self.inputs.dem.is_empty() {
             return Err(bad("inputs.dem", "name at least one DEM file (GeoTIFF)".into()));
         }
