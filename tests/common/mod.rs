@@ -16,7 +16,7 @@ pub fn shared_data(rel: &str) -> Option<PathBuf> {
     if p.exists() {
         return Some(p);
     }
-    if std::env::var_os("CI").is_some() {
+    if landscaper_model::is_ci() {
         panic!("missing test data {} (CI must see ../shared/data beside the checkout)", p.display());
     }
     eprintln!("skipped: missing test data {}", p.display());
@@ -57,7 +57,7 @@ pub fn tool(name: &str) -> bool {
     if Command::new(name).arg("--help").output().is_ok() {
         return true;
     }
-    if std::env::var_os("CI").is_some() {
+    if landscaper_model::is_ci() {
         panic!("`{name}` is not installed, and CI must install it (.ci/run)");
     }
     eprintln!("note: `{name}` is not installed; skipping its checks (CI installs it)");

@@ -15,3 +15,10 @@ pub use config::{Config, ConfigError};
 pub use terrain::{Feature, Frame, HeightGrid, SourceRef, Terrain};
 pub mod progress;
 pub use progress::{NoProgress, ProgressSink};
+
+/// Whether this runs in CI: `CI` set to anything but `""`, `0` or `false`.
+/// Tests ask it so that in CI a missing data file or external tool fails
+/// instead of being skipped.
+pub fn is_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && !v.eq_ignore_ascii_case("false"))
+}

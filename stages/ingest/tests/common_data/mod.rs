@@ -11,7 +11,7 @@ pub fn data_root() -> PathBuf {
 /// `true` when running under CI (env var `CI` set to anything but "" / "0" / "false").
 #[allow(dead_code)]
 pub fn on_ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && !v.eq_ignore_ascii_case("false"))
+    landscaper_model::is_ci()
 }
 
 /// The path of a data file relative to the data root, or `None` (after

@@ -13,7 +13,7 @@ pub fn data_file(rel: &str) -> Option<PathBuf> {
     if path.is_file() {
         return Some(path);
     }
-    if std::env::var_os("CI").is_some() {
+    if landscaper_model::is_ci() {
         panic!("missing test data file {} (expected the shared/ folder beside the project root)", path.display());
     }
     eprintln!("skipped: missing {}", path.display());
