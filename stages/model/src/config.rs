@@ -686,7 +686,18 @@ impl Config {
         if self.segmentation.rotations == 0 || self.segmentation.translations == 0 {
             return Err(bad("segmentation", "rotations and translations must be at least 1".into()));
         }
-        crate::limits::check(self).map_err(|(field, m)| bad(field, m))?;
+        let cell_mm = match self.printer.bed {
+            Bed::Rectangle([w, d]) => w.min(d),
+            Bed::Circle(dia) => dia / std::f64::consts::SQRT_2,
+        } - 2.0 * self.printer.margin_mm;
+        let work = crate::limits::Work {
+            rotations: self.segmentation.rotations,
+            translations: self.segmentation.translations,
+            bbox: self.region.bbox(),
+            scale: self.scale,
+            cell_mm,
+        };
+        crate::limits::check(&work).map_err(|(field, m)| bad(field, m))?;
         if self.inputs.dem.is_empty() {
             return Err(bad("inputs.dem", "name at least one DEM file (GeoTIFF)".into()));
         }

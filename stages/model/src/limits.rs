@@ -3,8 +3,6 @@
 //! build would run out of memory or time is a config error (exit 2) naming
 //! the field, the limit and what to change.
 
-use crate::config::{Bed, Config};
-
 /// Most rotations searched per layer (one per half degree of [0, π/4]).
 pub const MAX_ROTATIONS: u32 = 90;
 
@@ -22,17 +20,31 @@ pub const MAX_MODEL_SIDE_MM: f64 = 10_000.0;
 /// The model's size on the print bed, mm (east–west, north–south), from the
 /// region's extent on a sphere and the scale: good to a fraction of a per
 /// cent, enough for a limit and an estimate.
-pub fn model_size_mm(cfg: &Config) -> [f64; 2] {
-    let [x0, y0, x1, y1] = cfg.region.bbox();
+pub fn model_size_mm(bbox: [f64; 4], scale: f64) -> [f64; 2] {
+    let [x0, y0, x1, y1] = bbox;
     let m_per_deg = 6_371_008.8 * std::f64::consts::PI / 180.0;
     let east = (x1 - x0) * m_per_deg * ((y0 + y1) / 2.0).to_radians().cos();
     let north = (y1 - y0) * m_per_deg;
-    [east / cfg.scale * 1000.0, north / cfg.scale * 1000.0]
+    [east / scale * 1000.0, north / scale * 1000.0]
 }
 
-/// The first limit `cfg` exceeds, as (field, message).
-pub fn check(cfg: &Config) -> Result<(), (&'static str, String)> {
-    let s = &cfg.segmentation;
+/// What the limits look at: the search and the model's extent.
+pub struct Work {
+    /// `segmentation.rotations` and `translations`.
+    pub rotations: u32,
+    /// See `rotations`.
+    pub translations: u32,
+    /// The region's `[lon_min, lat_min, lon_max, lat_max]`.
+    pub bbox: [f64; 4],
+    /// The scale denominator.
+    pub scale: f64,
+    /// The side of a segment cell (the bed's largest square less margins), mm.
+    pub cell_mm: f64,
+}
+
+/// The first limit `w` exceeds, as (field, message).
+pub fn check(w: &Work) -> Result<(), (&'static str, String)> {
+    let s = w;
     if s.rotations > MAX_ROTATIONS {
         return Err((
             "segmentation.rotations",
@@ -56,20 +68,18 @@ pub fn check(cfg: &Config) -> Result<(), (&'static str, String)> {
             ),
         ));
     }
-    let [w, d] = model_size_mm(cfg);
+    let scale = s.scale;
+    let [w, d] = model_size_mm(s.bbox, scale);
     if w.max(d) > MAX_MODEL_SIDE_MM {
-        let cell = match cfg.printer.bed {
-            Bed::Rectangle([bw, bd]) => bw.min(bd),
-            Bed::Circle(dia) => dia / std::f64::consts::SQRT_2,
-        } - 2.0 * cfg.printer.margin_mm;
+        let cell = s.cell_mm;
         let pieces = (w / cell).ceil() * (d / cell).ceil();
-        let fit = (cfg.scale * w.max(d) / MAX_MODEL_SIDE_MM).ceil();
+        let fit = (scale * w.max(d) / MAX_MODEL_SIDE_MM).ceil();
         return Err((
             "scale",
             format!(
                 "1:{} makes the region a model of {:.1} × {:.1} m, about {pieces:.0} base pieces; at most {} m a \
                  side: use a scale of 1:{fit:.0} or more, or a smaller region",
-                cfg.scale,
+                scale,
                 w / 1000.0,
                 d / 1000.0,
                 MAX_MODEL_SIDE_MM / 1000.0
@@ -83,25 +93,20 @@ pub fn check(cfg: &Config) -> Result<(), (&'static str, String)> {
 mod tests {
     use super::*;
 
-    fn config(text: &str) -> Config {
-        Config::parse(text, std::path::Path::new("t.json")).unwrap()
-    }
-
     #[test]
     fn sizes_and_limits() {
-        let equator = r#"{ "region": { "bbox": [10.0, 0.0, 10.1, 0.1] }, "inputs": { "dem": ["a.tif"] } }"#;
-        let [w, d] = model_size_mm(&config(equator));
+        let bbox = [10.0, 0.0, 10.1, 0.1];
+        let [w, d] = model_size_mm(bbox, 10000.0);
         // 0.1° of a great circle is 11.12 km: 1111.9 mm at 1:10000.
         assert!((w - 1111.9).abs() < 0.1 && (d - 1111.9).abs() < 0.1, "{w} {d}");
-        let c = config(&equator.replace("\"inputs\"", "\"scale\": 1112, \"inputs\""));
+        let mut c = Work { rotations: 10, translations: 10, bbox, scale: 1112.0, cell_mm: 190.0 };
         assert!(check(&c).is_ok(), "just under 10 m a side is allowed");
-        let mut c = c;
         c.scale = 1100.0;
         let (field, m) = check(&c).unwrap_err();
         assert_eq!(field, "scale");
         assert!(m.contains("1:1112"), "{m}");
         c.scale = 10000.0;
-        c.segmentation.rotations = 91;
+        c.rotations = 91;
         assert_eq!(check(&c).unwrap_err().0, "segmentation.rotations");
     }
 }
