@@ -126,3 +126,15 @@ fn work_beyond_the_limits() {
     // The same for build, before any input is read.
     fails_with(&with(r#""scale": 1"#), "build", &["at most 10 m a side"]);
 }
+
+/// The name becomes the output folder: one path component, no escape from
+/// `out/`, no control characters (a NUL once failed only after a full build).
+#[test]
+fn a_name_that_is_not_a_file_name() {
+    let with = |name: &str| OK.replace("\"inputs\"", &format!("\"name\": {}, \"inputs\"", serde_json::json!(name)));
+    fails_with(&with("../../x"), "check", &["name", "path separator", "output.dir"]);
+    fails_with(&with(".."), "build", &["name", "directory reference"]);
+    fails_with(&with("a\u{0}b"), "build", &["name", "control character"]);
+    fails_with(&with(""), "check", &["name", "is empty"]);
+    fails_with(&with(&"x".repeat(300)), "check", &["name", "longer than 200"]);
+}

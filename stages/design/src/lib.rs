@@ -41,7 +41,7 @@ pub mod weld;
 
 pub use beds::{Bed, Beds};
 pub use check::{check, MeshReport};
-pub use measure::{measure, Measures};
+pub use measure::{measure, sections, Measures, Section, SUPPORT_ANGLE_DEG};
 pub use shell::PillarParams;
 pub use solid::{extrude, ExtrudeOptions, Flat, Offset, Solid, Surface};
 pub use stage::{design, VERSION};

@@ -586,6 +586,9 @@ impl Config {
             field: field.to_string(),
             message,
         };
+        if let Some(name) = &self.name {
+            check_name(name).map_err(|m| bad("name", m))?;
+        }
         let ring = self.region.ring();
         if ring.len() < 3 {
             return Err(bad("region.polygon", "needs at least 3 distinct points".into()));
@@ -719,4 +722,25 @@ impl Config {
         }
         Ok(())
     }
+}
+
+/// A model's name becomes a folder and file names: one path component.
+fn check_name(name: &str) -> Result<(), String> {
+    let why = if name.is_empty() {
+        "is empty"
+    } else if name == "." || name == ".." {
+        "is a directory reference"
+    } else if name.contains(['/', '\\']) {
+        "contains a path separator"
+    } else if name.chars().any(char::is_control) {
+        "contains a control character"
+    } else if name.len() > 200 {
+        "is longer than 200 bytes"
+    } else {
+        return Ok(());
+    };
+    Err(format!(
+        "{name:?} {why}; the name becomes the output folder and file names: use letters, digits, `-`, `_` or \
+         spaces (set `output.dir` or `--out` to write elsewhere)"
+    ))
 }

@@ -83,17 +83,18 @@ pub fn session_solids(designed: &Designed, session: &Session) -> Vec<(String, So
 /// support: the ceilings of the codes engraved into flat bottoms.
 const BRIDGE_MM: f64 = 1.0;
 
-/// Whether a placed solid needs support: a face looking down (more than
-/// about 6° from vertical) higher above the bed than a bridge. Base pieces
-/// and lying pillars stand on a flat bottom and need none; pieces that
-/// follow the terrain underneath, and shells, do.
+/// Whether a solid, printed with its lowest point on the bed, needs support:
+/// a face looking down (more than about 6° from vertical) higher above the
+/// bed than a bridge. Base pieces and lying pillars stand on a flat bottom
+/// and need none; pieces that follow the terrain underneath, and shells, do.
 pub fn needs_support(s: &Solid) -> bool {
+    let z0 = s.vertices.iter().map(|v| v[2]).fold(f64::INFINITY, f64::min);
     s.triangles.iter().any(|t| {
         let p = t.map(|v| s.vertices[v as usize]);
         let (u, w) = ([0, 1, 2].map(|k| p[1][k] - p[0][k]), [0, 1, 2].map(|k| p[2][k] - p[0][k]));
         let n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
         let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-        len > 0.0 && n[2] < -0.1 * len && p.iter().map(|q| q[2]).fold(f64::INFINITY, f64::min) > BRIDGE_MM
+        len > 0.0 && n[2] < -0.1 * len && p.iter().map(|q| q[2]).fold(f64::INFINITY, f64::min) - z0 > BRIDGE_MM
     })
 }
 

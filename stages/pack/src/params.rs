@@ -38,26 +38,37 @@ pub struct PackParams {
     pub top_layers: u32,
     /// Solid layers at the bottom of a piece.
     pub bottom_layers: u32,
-    /// Density of the support under overhangs (fraction of the volume between
-    /// a downward-facing surface and the bed that is filled).
+    /// Skins are this much more than top and bottom layers over the areas
+    /// seen from above and below: a slicer adds solid infill where slopes
+    /// thin the shell.
+    pub skin_factor: f64,
+    /// Filled fraction of the room under the faces that get support.
     pub support_density: f64,
-    /// How far (mm) support reaches beyond an overhang's outline, on average
-    /// (support pillars are at least a few extrusion lines wide).
-    pub support_expand_mm: f64,
-    /// Average volumetric flow while printing (mm³/s): what the extruder
-    /// delivers on average, slow perimeters, travel and acceleration included.
-    pub flow_mm3_s: f64,
-    /// Average volumetric flow of sparse infill (mm³/s): long straight moves,
-    /// printed much faster than walls (fitted, with `flow_mm3_s`, to
-    /// PrusaSlicer on a tall Andorra and a flat Bayreuth base plate).
+    /// Support's sheath: mm³ per mm of footprint boundary and mm of the
+    /// supported faces' mean height (support grows out to a coarse grid
+    /// around thin strips, so it follows their outline).
+    pub support_sheath_mm: f64,
+    /// Support's interface and edge: mm³ per mm of footprint boundary.
+    pub support_edge_mm2: f64,
+    /// Raft under a piece: mm³ per mm² of its footprint.
+    pub raft_mm: f64,
+    /// Raft along the footprint's boundary (its expansion): mm³ per mm.
+    pub raft_edge_mm2: f64,
+    /// Average volumetric flow of perimeters (mm³/s), slow outer walls,
+    /// acceleration and short moves included.
+    pub wall_flow_mm3_s: f64,
+    /// Average flow of top, bottom and solid infill (mm³/s).
+    pub skin_flow_mm3_s: f64,
+    /// Average flow of sparse infill (mm³/s): long straight moves.
     pub infill_flow_mm3_s: f64,
+    /// Average flow of support and its interface (mm³/s).
+    pub support_flow_mm3_s: f64,
+    /// Average flow of the raft (mm³/s): the first layer's speed.
+    pub raft_flow_mm3_s: f64,
     /// Time of one layer change of the whole plate (s).
     pub layer_change_s: f64,
     /// Travel and retraction overhead per piece and layer (s).
     pub piece_layer_s: f64,
-    /// Fixed time per session: heating, homing, levelling, purge line, removing
-    /// the plate (s).
-    pub session_setup_s: f64,
     /// Filament density (g/cm³); PLA 1.24.
     pub density_g_cm3: f64,
     /// Filament diameter (mm).
@@ -68,10 +79,10 @@ impl Default for PackParams {
     /// The paper's MakerGear M2 (200 × 250 mm bed, 5 mm margin, 200 mm high),
     /// 3 mm spacing, rotations every 15°, a 0.5 mm raster, and PLA at 0.2 mm
     /// layers, 15 % infill, two 0.45 mm perimeters, 4 top and 3 bottom layers.
-    /// The support and time constants are fitted to PrusaSlicer 2.5's own
-    /// estimates of the session files (which carry these settings): on the
-    /// first Andorra and Bayreuth plates, filament within 20 % and time within
-    /// 25 % (32.1 h against 28.3 h, 10.5 h against 13.8 h).
+    /// The skin, support, raft and time constants are fitted (least squares
+    /// on relative error, each kind against its own kind of extrusion in the
+    /// G-code) to PrusaSlicer 2.5's slicing of the 59 sessions of the demo
+    /// and both examples with these settings; README gives the errors.
     fn default() -> Self {
         PackParams {
             bed: Bed::Rectangle([200.0, 250.0]),
@@ -86,19 +97,24 @@ impl Default for PackParams {
             perimeter_width_mm: 0.45,
             top_layers: 4,
             bottom_layers: 3,
-            support_density: 0.15,
-            support_expand_mm: 5.0,
-            flow_mm3_s: 2.5,
-            infill_flow_mm3_s: 4.5,
-            layer_change_s: 2.0,
-            piece_layer_s: 1.0,
-            session_setup_s: 300.0,
+            skin_factor: 1.2,
+            support_density: 0.19,
+            support_sheath_mm: 0.70,
+            support_edge_mm2: 1.39,
+            raft_mm: 0.135,
+            raft_edge_mm2: 1.06,
+            wall_flow_mm3_s: 3.11,
+            skin_flow_mm3_s: 1.70,
+            infill_flow_mm3_s: 5.43,
+            support_flow_mm3_s: 3.10,
+            raft_flow_mm3_s: 1.79,
+            layer_change_s: 0.0,
+            piece_layer_s: 3.31,
             density_g_cm3: 1.24,
             filament_diameter_mm: 1.75,
         }
     }
 }
-
 impl PackParams {
     /// The parameters with the printer of a model config.
     pub fn from_printer(printer: &landscaper_model::config::Printer) -> PackParams {
@@ -132,8 +148,11 @@ impl PackParams {
             ("grid_mm", self.grid_mm),
             ("layer_height_mm", self.layer_height_mm),
             ("perimeter_width_mm", self.perimeter_width_mm),
-            ("flow_mm3_s", self.flow_mm3_s),
+            ("wall_flow_mm3_s", self.wall_flow_mm3_s),
+            ("skin_flow_mm3_s", self.skin_flow_mm3_s),
             ("infill_flow_mm3_s", self.infill_flow_mm3_s),
+            ("support_flow_mm3_s", self.support_flow_mm3_s),
+            ("raft_flow_mm3_s", self.raft_flow_mm3_s),
             ("density_g_cm3", self.density_g_cm3),
             ("filament_diameter_mm", self.filament_diameter_mm),
         ] {
@@ -143,10 +162,13 @@ impl PackParams {
         }
         for (name, v) in [
             ("spacing_mm", self.spacing_mm),
-            ("support_expand_mm", self.support_expand_mm),
+            ("skin_factor", self.skin_factor),
+            ("support_sheath_mm", self.support_sheath_mm),
+            ("support_edge_mm2", self.support_edge_mm2),
+            ("raft_mm", self.raft_mm),
+            ("raft_edge_mm2", self.raft_edge_mm2),
             ("layer_change_s", self.layer_change_s),
             ("piece_layer_s", self.piece_layer_s),
-            ("session_setup_s", self.session_setup_s),
         ] {
             if !nonneg(v) {
                 return bad(format!("{name} must be ≥ 0, not {v}"));

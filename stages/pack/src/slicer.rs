@@ -77,8 +77,8 @@ pub(crate) fn bed_shape(bed: &Bed) -> String {
 }
 
 /// Slices `threemf` with `prusa-slicer --export-gcode` (the printer and print
-/// settings from `params`, supports on, no skirt, `--dont-arrange` so the
-/// objects stay where the file puts them)
+/// settings from `params`, support and raft as the file's settings say, no
+/// skirt, `--dont-arrange` so the objects stay where the file puts them)
 /// into `gcode`, and reads the estimate back. `QT_QPA_PLATFORM=offscreen` is
 /// set so no display is needed.
 pub fn slice(threemf: &Path, gcode: &Path, params: &PackParams) -> Result<SlicerEstimate, PackError> {
@@ -96,7 +96,6 @@ pub fn slice(threemf: &Path, gcode: &Path, params: &PackParams) -> Result<Slicer
         .args(["--bottom-solid-layers", &params.bottom_layers.to_string()])
         .args(["--filament-diameter", &params.filament_diameter_mm.to_string()])
         .args(["--filament-density", &params.density_g_cm3.to_string()])
-        .arg("--support-material")
         // The margin is the user's: no skirt around it (it could leave the bed).
         .args(["--skirts", "0"])
         .arg("--output")
@@ -116,6 +115,48 @@ pub fn slice(threemf: &Path, gcode: &Path, params: &PackParams) -> Result<Slicer
     let text = std::fs::read_to_string(gcode)
         .map_err(|e| PackError::Slicer(format!("cannot read the G-code {}: {e}", gcode.display())))?;
     parse_gcode(&text).ok_or_else(|| PackError::Slicer("the G-code has no estimated printing time".into()))
+}
+
+/// One session's estimate against PrusaSlicer's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// The session file's stem (e.g. `04-forest`).
+    pub session: String,
+    /// Our filament (g) and print time (minutes).
+    pub ours: (f64, f64),
+    /// PrusaSlicer's: filament (g, from its volume and `params`' density:
+    /// a 3MF carries no density) and print time (minutes).
+    pub slicer: (f64, f64),
+}
+
+impl Comparison {
+    /// Relative errors (ours / slicer − 1) of filament and time.
+    pub fn errors(&self) -> (f64, f64) {
+        (self.ours.0 / self.slicer.0 - 1.0, self.ours.1 / self.slicer.1 - 1.0)
+    }
+}
+
+/// Slices every session file (a 3MF, with our filament in g and print
+/// minutes for it) in parallel, G-code into `scratch`, and compares.
+pub fn compare(
+    sessions: &[(std::path::PathBuf, f64, f64)],
+    scratch: &Path,
+    params: &PackParams,
+) -> Result<Vec<Comparison>, PackError> {
+    use rayon::prelude::*;
+    sessions
+        .par_iter()
+        .map(|(mf, grams, minutes)| {
+            let stem = mf.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            let e = slice(mf, &scratch.join(format!("{stem}.gcode")), params)?;
+            let mm3 = e.filament_mm3.ok_or_else(|| PackError::Slicer("the G-code has no filament volume".into()))?;
+            Ok(Comparison {
+                session: stem,
+                ours: (*grams, *minutes),
+                slicer: (mm3 / 1000.0 * params.density_g_cm3, e.print_minutes),
+            })
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -18,7 +18,7 @@ use crate::{PackError, PackParams};
 const ORDERS: [fn(&Prepared) -> f64; 3] = [|p| p.area, |p| p.box_area, |p| p.length];
 
 /// Format version of [`Packed`]; bump when the output changes.
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 
 /// Runs the pack stage: every piece of `designed` that passed the mesh check,
 /// fits the height limit and the printable area goes into exactly one
@@ -49,7 +49,8 @@ pub fn pack(designed: &Designed, params: &PackParams, progress: &dyn ProgressSin
             }
             let (solid, footprint) = p.printed();
             let (area, perimeter) = area_perimeter(footprint);
-            let est = estimate::piece(solid, p.volume_mm3, area, perimeter, params);
+            let support = crate::files::needs_support(solid);
+            let est = estimate::piece(solid, p.volume_mm3, area, perimeter, support, params);
             if est.height_mm > params.max_height_mm + 1e-9 {
                 return Err(format!(
                     "{:.1} mm tall; the printer prints at most {:.1} mm (the terrain rises too much within the \
@@ -199,26 +200,27 @@ fn area_perimeter(mp: &geo_types::MultiPolygon<f64>) -> (f64, f64) {
 /// they replace; `None` if there are no shells.
 fn shell_savings(designed: &Designed, params: &PackParams) -> Option<ShellSavings> {
     let mut s = ShellSavings::default();
-    let grams = |e: &PieceEstimate| e.extruded_mm3 / 1000.0 * params.density_g_cm3;
     let est = |d: &landscaper_design::DesignedPiece| {
         let (solid, footprint) = d.printed();
         let (a, l) = area_perimeter(footprint);
-        estimate::piece(solid, d.volume_mm3, a, l, params)
+        estimate::piece(solid, d.volume_mm3, a, l, crate::files::needs_support(solid), params)
     };
     for d in &designed.pieces {
         match (d.kind, d.replaces) {
             (PieceKind::Shell, Some(r)) => {
                 s.shells += 1;
-                let (a, l) = area_perimeter(&d.footprint);
-                let solid = estimate::from_measures(&r.measures, r.volume_mm3, a, l, params);
-                s.solid_g += grams(&solid);
+                let (area_mm2, perimeter_mm) = area_perimeter(&d.footprint);
+                // The solid base stands on its flat bottom: no support.
+                let f = estimate::Footprint { area_mm2, perimeter_mm, needs_support: false };
+                let solid = estimate::from_measures(&r.measures, None, r.volume_mm3, &f, params);
+                s.solid_g += estimate::piece_grams(&solid, params);
                 s.solid_minutes += estimate::piece_seconds(&solid, params) / 60.0;
             }
             (PieceKind::Pillar, _) => s.pillars += 1,
             _ => continue,
         }
         let e = est(d);
-        s.shelled_g += grams(&e);
+        s.shelled_g += estimate::piece_grams(&e, params);
         s.shelled_minutes += estimate::piece_seconds(&e, params) / 60.0;
     }
     (s.shells > 0).then_some(s)
