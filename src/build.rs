@@ -92,6 +92,29 @@ pub fn out_dir(cfg: &Config, opts: &BuildOptions) -> PathBuf {
     opts.out.clone().or_else(|| cfg.output.dir.clone()).unwrap_or_else(|| Path::new("out").join(cfg.name()))
 }
 
+/// Makes sure the output folder can be written before anything is built:
+/// creates it, writes and removes a probe file, sweeps temporary files that
+/// killed builds left in it, and watches it for interrupts.
+pub fn prepare_out(out: &Path) -> Result<(), Error> {
+    let what = |why: String| {
+        Error::Input(format!(
+            "cannot write the model to {}: {why}; choose another --out (or output.dir)",
+            out.display()
+        ))
+    };
+    if out.exists() && !out.is_dir() {
+        return Err(what("it is a file, not a folder".into()));
+    }
+    std::fs::create_dir_all(out).map_err(|e| what(e.to_string()))?;
+    tempfile::Builder::new()
+        .prefix(&landscaper_cache::tmp::own_prefix())
+        .tempfile_in(out)
+        .map_err(|e| what(format!("cannot create a file in it ({e})")))?;
+    landscaper_cache::tmp::sweep_orphans(out);
+    crate::interrupt::watch(out.to_path_buf());
+    Ok(())
+}
+
 /// Checks that every input file of a config exists and can be read.
 pub fn check_inputs(cfg: &Config) -> Result<(), Error> {
     use std::io::Read;
@@ -120,7 +143,13 @@ pub fn check_inputs(cfg: &Config) -> Result<(), Error> {
 /// Builds a model; returns the report that was written to `OUT/report.json`.
 pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Error> {
     check_inputs(cfg)?;
+    let out = out_dir(cfg, opts);
+    prepare_out(&out)?;
     let store = if opts.no_cache { None } else { Some(open_store(opts.cache_dir.as_deref())?) };
+    if let Some(s) = &store {
+        landscaper_cache::tmp::sweep_orphans(s.root());
+        crate::interrupt::watch(s.root().to_path_buf());
+    }
     let mut p = Pipeline::new(cfg);
     let mut want = vec![p.segment, p.design, p.pack];
     if opts.debug_geojson {
@@ -128,7 +157,6 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
     }
     let run = p.dag.run(store.as_ref(), &want, opts.quiet)?;
     let records: Vec<StageRecord> = run.records(&p.dag);
-    let out = out_dir(cfg, opts);
     let write = |rel: &str, bytes: &[u8]| write_out(&out, rel, bytes);
     if opts.debug_geojson {
         let (i, t, m) = (

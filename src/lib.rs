@@ -11,6 +11,7 @@ pub mod build;
 pub mod dag;
 pub mod debug;
 pub mod demo;
+pub mod interrupt;
 pub mod pipeline;
 pub mod progress;
 pub mod report;

@@ -153,6 +153,7 @@ fn run(cli: Cli) -> Result<(), Error> {
         }
         Cmd::Demo { out, cache_dir, no_cache } => {
             let out = out.unwrap_or_else(|| PathBuf::from("out").join("demo"));
+            landscaper::build::prepare_out(&out)?;
             let input = out.join("input");
             let config = landscaper::demo::write_inputs(&input)
                 .map_err(|e| Error::Internal(format!("{}: cannot write the demo inputs: {e}", input.display())))?;
@@ -209,6 +210,14 @@ fn run(cli: Cli) -> Result<(), Error> {
                     }
                     let (n, bytes) = stats.total();
                     println!("{:<12} {n:>6} blobs {:>12}", "total", human(bytes));
+                    if stats.orphans.0 > 0 {
+                        println!(
+                            "{:<12} {:>6} files {:>12} (temporary files of killed builds: `cache gc` removes them)",
+                            "orphans",
+                            stats.orphans.0,
+                            human(stats.orphans.1)
+                        );
+                    }
                 }
                 CacheCmd::Clear => {
                     let (n, bytes) = store.clear().map_err(|e| Error::Internal(e.to_string()))?;

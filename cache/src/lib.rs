@@ -4,6 +4,7 @@
 //! * [`codec`]: the one module that turns values into bytes (bincode 2.0.1).
 //! * [`store`]: blobs on disk, checksummed, written atomically, safe to share
 //!   between builds running at the same time.
+//! * [`tmp`]: temporary files named after their writer, and orphan sweeps.
 //!
 //! ```
 //! use landscaper_cache::{KeyBuilder, Store};
@@ -17,6 +18,7 @@
 pub mod codec;
 pub mod key;
 pub mod store;
+pub mod tmp;
 
 pub use key::{hash_file, Key, KeyBuilder};
 pub use store::{Blob, Lookup, Stats, Store, StoreError};

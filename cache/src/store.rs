@@ -62,6 +62,9 @@ pub enum Lookup {
 pub struct Stats {
     /// Per stage: (name, blobs, bytes), sorted by name.
     pub stages: Vec<(String, u64, u64)>,
+    /// Orphaned temporary files (of builds that were killed): (files, bytes).
+    /// `gc` and `clear` remove them.
+    pub orphans: (u64, u64),
 }
 
 impl Stats {
@@ -121,7 +124,7 @@ impl Store {
         debug_assert_eq!(header.len(), HEADER_LEN);
 
         let n = TMP_COUNTER.fetch_add(1, Ordering::Relaxed);
-        let tmp = dir.join(format!(".tmp-{}-{}-{n}", key.short(), std::process::id()));
+        let tmp = dir.join(format!("{}{}-{n}", crate::tmp::own_prefix(), key.short()));
         let write = || -> std::io::Result<()> {
             let mut f = fs::File::create(&tmp)?;
             f.write_all(&header)?;
@@ -181,9 +184,12 @@ impl Store {
     /// What the store holds, per stage.
     pub fn stats(&self) -> Result<Stats, StoreError> {
         let mut stats = Stats::default();
-        for (stage, blobs) in self.list()? {
+        for (stage, files) in self.list()? {
+            let (blobs, orphans): (Vec<_>, Vec<_>) = files.iter().partition(|(_, key, _)| key.is_some());
             let bytes = blobs.iter().map(|(_, _, len)| *len).sum();
             stats.stages.push((stage, blobs.len() as u64, bytes));
+            stats.orphans.0 += orphans.len() as u64;
+            stats.orphans.1 += orphans.iter().map(|(_, _, len)| *len).sum::<u64>();
         }
         Ok(stats)
     }
@@ -224,11 +230,8 @@ impl Store {
                 let name = e.file_name().to_string_lossy().into_owned();
                 let len = e.metadata().map(|m| m.len()).unwrap_or(0);
                 let key = name.strip_suffix(".blob").and_then(Key::from_hex);
-                // Temporary files of a build still running are young: leave them alone.
-                let stale_tmp = name.starts_with(".tmp-")
-                    && e.metadata()
-                        .and_then(|m| m.modified())
-                        .is_ok_and(|t| t.elapsed().is_ok_and(|age| age.as_secs() > 3600));
+                // Temporary files of a build still running are not orphans: leave them alone.
+                let stale_tmp = e.metadata().is_ok_and(|m| crate::tmp::is_orphan(&name, &m));
                 if key.is_some() || stale_tmp {
                     blobs.push((e.path(), key, len));
                 }
