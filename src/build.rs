@@ -140,6 +140,20 @@ pub fn check_inputs(cfg: &Config) -> Result<(), Error> {
     Ok(())
 }
 
+/// What `check` found: the ingest stage's figures (DEM, model size,
+/// features per class).
+pub fn check(cfg: &Config, cache_dir: Option<&Path>, no_cache: bool) -> Result<serde_json::Value, Error> {
+    check_inputs(cfg)?;
+    // The inputs are read as a build reads them (garbage, truncation,
+    // georeferencing, coverage of the region): ingest runs, and its output
+    // is cached for the build (a cache that cannot be opened is skipped).
+    let store = if no_cache { None } else { open_store(cache_dir).ok() };
+    let mut p = Pipeline::new(cfg);
+    let run = p.dag.run_only(store.as_ref(), &[p.ingest], true)?;
+    let records = run.records(&p.dag);
+    Ok(records.into_iter().find(|r| r.name == "ingest").map(|r| r.summary).unwrap_or_default())
+}
+
 /// Builds a model; returns the report that was written to `OUT/report.json`.
 pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Error> {
     check_inputs(cfg)?;

@@ -199,6 +199,16 @@ impl Dag {
     /// Runs the DAG against a store (or none, for `--no-cache`), returning each
     /// stage's record in topological order and the outputs of `want`.
     pub fn run(&mut self, store: Option<&Store>, want: &[NodeIndex], quiet: bool) -> Result<Run, RunError> {
+        self.run_with(store, want, quiet, true)
+    }
+
+    /// Like [`Dag::run`], but runs only the stages `want` needs (e.g. ingest
+    /// alone, for `check`); the others keep their cache state unknown.
+    pub fn run_only(&mut self, store: Option<&Store>, want: &[NodeIndex], quiet: bool) -> Result<Run, RunError> {
+        self.run_with(store, want, quiet, false)
+    }
+
+    fn run_with(&mut self, store: Option<&Store>, want: &[NodeIndex], quiet: bool, all: bool) -> Result<Run, RunError> {
         let order = self.resolve()?;
         let mut run = Run { outputs: BTreeMap::new(), records: BTreeMap::new() };
         // Hits are known up front; a stage is decoded only when needed.
@@ -217,7 +227,9 @@ impl Dag {
         }
         // Every stage that is not a hit must run, and so must everything it needs.
         let mut needed: Vec<NodeIndex> = want.to_vec();
-        needed.extend(order.iter().filter(|(n, _)| !run.records.contains_key(n)).map(|(n, _)| *n));
+        if all {
+            needed.extend(order.iter().filter(|(n, _)| !run.records.contains_key(n)).map(|(n, _)| *n));
+        }
         for n in needed {
             self.obtain(n, store, &mut run, quiet)?;
         }

@@ -58,10 +58,16 @@ enum Cmd {
         #[arg(long)]
         no_cache: bool,
     },
-    /// Validate a config and check that every input file is readable, without building.
+    /// Validate a config and read its inputs as a build would (the first stage, cached for the build), without building.
     Check {
         /// The model config (JSON).
         config: PathBuf,
+        /// Cache directory (default $LANDSCAPER_CACHE_DIR or ~/.cache/landscaper)
+        #[arg(long)]
+        cache_dir: Option<PathBuf>,
+        /// Read and write no cache.
+        #[arg(long)]
+        no_cache: bool,
     },
     /// Print the config's JSON Schema.
     Schema,
@@ -166,9 +172,9 @@ fn run(cli: Cli) -> Result<(), Error> {
             }
             finish(&report, false)
         }
-        Cmd::Check { config } => {
+        Cmd::Check { config, cache_dir, no_cache } => {
             let cfg = Config::load(&config)?;
-            landscaper::build::check_inputs(&cfg)?;
+            let summary = landscaper::build::check(&cfg, cache_dir.as_deref(), no_cache)?;
             if !cli.quiet {
                 println!(
                     "{}: ok ({} DEM file(s), {} OSM file(s), {} feature classes)",
@@ -177,6 +183,7 @@ fn run(cli: Cli) -> Result<(), Error> {
                     cfg.inputs.osm.len(),
                     cfg.features.len()
                 );
+                print!("{}", check_lines(&summary));
             }
             Ok(())
         }
@@ -241,6 +248,37 @@ fn run(cli: Cli) -> Result<(), Error> {
             Ok(())
         }
     }
+}
+
+/// The figures of `check` a user wants before building: the region's size
+/// as a model, its height, the DEM and what OSM gave.
+fn check_lines(s: &serde_json::Value) -> String {
+    let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    let mut out = String::new();
+    if let Some([w, d]) = s["model_size_mm"].as_array().map(|a| [f(&a[0]), f(&a[1])]) {
+        out += &format!("model: {w:.0} × {d:.0} mm, up to {:.0} mm tall\n", f(&s["max_z_mm"]));
+    }
+    if let Some(e) = s["elevation_m"].as_array() {
+        let grid = &s["grid"];
+        out += &format!(
+            "terrain: {:.0}–{:.0} m, {} × {} samples {:.1} m apart, in {}\n",
+            f(&e[0]),
+            f(&e[1]),
+            grid[0],
+            grid[1],
+            f(&s["spacing_m"]),
+            s["crs"].as_str().unwrap_or("?")
+        );
+    }
+    if let Some(classes) = s["classes"].as_object() {
+        let list: Vec<String> = classes
+            .iter()
+            .filter(|(_, c)| c["areas"].as_u64().unwrap_or(0) > 0)
+            .map(|(name, c)| format!("{name} {}", c["areas"]))
+            .collect();
+        out += &format!("features: {}\n", if list.is_empty() { "none".to_string() } else { list.join(", ") });
+    }
+    out
 }
 
 fn human(bytes: u64) -> String {

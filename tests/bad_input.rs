@@ -3,8 +3,16 @@
 mod common;
 use common::*;
 
-/// Builds a config where the DEM and/or OSM file is replaced by `bytes`.
+/// Builds a config where the DEM and/or OSM file is replaced by `bytes`;
+/// `check` must find the same error first (it reads the inputs as a build
+/// does), then `build` is run.
 fn build_with(dem: Option<&[u8]>, osm: Option<&[u8]>) -> Option<(std::process::Output, String)> {
+    let checked = run_with("check", dem, osm)?;
+    assert_eq!(checked.0.status.code(), Some(2), "check must reject what build rejects: {}", checked.1);
+    run_with("build", dem, osm)
+}
+
+fn run_with(cmd: &str, dem: Option<&[u8]>, osm: Option<&[u8]>) -> Option<(std::process::Output, String)> {
     let real_dem = shared_data("andorra/andorra_srtm3.tif")?;
     let real_osm = shared_data("andorra/andorra.osm.pbf")?;
     let dir = tempfile::tempdir().unwrap();
@@ -31,7 +39,11 @@ fn build_with(dem: Option<&[u8]>, osm: Option<&[u8]>) -> Option<(std::process::O
     );
     let cfg = write_config(dir.path(), "m.json", &text);
     let out_dir = dir.path().join("out");
-    let o = landscaper(&["build", cfg.to_str().unwrap(), "--out", out_dir.to_str().unwrap(), "--no-cache", "-q"]);
+    let o = if cmd == "check" {
+        landscaper(&["check", cfg.to_str().unwrap(), "--no-cache"])
+    } else {
+        landscaper(&["build", cfg.to_str().unwrap(), "--out", out_dir.to_str().unwrap(), "--no-cache", "-q"])
+    };
     assert!(!out_dir.join("report.json").exists() || o.status.success(), "no report on failure");
     let err = stderr(&o);
     Some((o, err))

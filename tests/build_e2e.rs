@@ -164,6 +164,10 @@ fn a_region_outside_the_dem_is_an_input_error() {
     let dir = tempfile::tempdir().unwrap();
     let outside = text.replace("[1.56, 42.50, 1.62, 42.55]", "[5.0, 45.0, 5.1, 45.1]");
     let cfg = write_config(dir.path(), "outside.json", &outside);
+    // check reads the inputs as build does and finds it first.
+    let o = landscaper(&["check", cfg.to_str().unwrap(), "--cache-dir", dir.path().join("c").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("lies outside the DEM"), "{}", stderr(&o));
     let o = build(&cfg, &dir.path().join("o"), &dir.path().join("c"), &[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("lies outside the DEM"), "{}", stderr(&o));

@@ -138,3 +138,13 @@ fn a_name_that_is_not_a_file_name() {
     fails_with(&with(""), "check", &["name", "is empty"]);
     fails_with(&with(&"x".repeat(300)), "check", &["name", "longer than 200"]);
 }
+
+/// A zero or tiny longest edge once failed in the triangulation stage
+/// without naming the file.
+#[test]
+fn a_longest_edge_too_short() {
+    let with =
+        |v: &str| OK.replace("\"inputs\"", &format!("\"triangulation\": {{ \"max_edge_mm\": {v} }}, \"inputs\""));
+    fails_with(&with("0"), "check", &["triangulation.max_edge_mm", "at least 0.5 mm", "got 0"]);
+    fails_with(&with("0.01"), "build", &["triangulation.max_edge_mm"]);
+}

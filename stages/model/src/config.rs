@@ -195,8 +195,9 @@ pub struct Triangulation {
     /// Largest allowed vertical distance between the surface and the DEM, in model mm.
     #[serde(default = "d_max_error")]
     pub max_error_mm: f64,
-    /// Longest allowed triangle edge, in model mm. Default: 4 DEM cells.
+    /// Longest allowed triangle edge, in model mm (at least 0.5). Default: 4 DEM cells.
     #[serde(default)]
+    #[schemars(range(min = 0.5))]
     pub max_edge_mm: Option<f64>,
 }
 
@@ -627,6 +628,14 @@ impl Config {
         for (field, v) in positive {
             if !(v.is_finite() && v > 0.0) {
                 return Err(bad(field, format!("must be a positive number, got {v}")));
+            }
+        }
+        if let Some(e) = self.triangulation.max_edge_mm {
+            if !(e.is_finite() && e >= 0.5) {
+                return Err(bad(
+                    "triangulation.max_edge_mm",
+                    format!("must be at least 0.5 mm (finer gives millions of triangles to no visible gain), got {e}"),
+                ));
             }
         }
         let non_negative = [
