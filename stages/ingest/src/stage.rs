@@ -15,7 +15,7 @@ use crate::osm;
 use crate::proj::Crs;
 
 /// Bumped when ingest's output changes for the same inputs and parameters.
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 
 /// Which objects a class takes and how paths are widened: the part of a
 /// feature class that ingest reads.
@@ -67,6 +67,9 @@ pub struct IngestParams {
     pub dem_files: usize,
     /// The feature classes.
     pub classes: Vec<ClassSelect>,
+    /// Isolated DEM spikes and pits further than this (m) from their
+    /// neighbours are clamped; 0: none are.
+    pub dem_outlier_m: f64,
 }
 
 impl IngestParams {
@@ -97,6 +100,7 @@ impl IngestParams {
             osm: cfg.inputs.osm.clone(),
             dem_files: cfg.inputs.dem.len(),
             classes,
+            dem_outlier_m: cfg.inputs.dem_outlier_m,
         }
     }
 
@@ -173,6 +177,8 @@ pub struct IngestSummary {
     pub elevation_m: [f64; 2],
     /// Void pixels filled in the source DEM.
     pub voids_filled: usize,
+    /// Isolated spikes and pits clamped to their neighbours' median.
+    pub outliers_clamped: usize,
     /// Model footprint in mm (the region's projected extent times the scale).
     pub model_size_mm: [f64; 2],
     /// Highest model z (mm).
@@ -206,7 +212,7 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
         .dem
         .par_iter()
         .map(|f| {
-            let r = dem::read_dem(f);
+            let r = dem::read_dem(f).and_then(|r| dem::check_range(&r).map(|_| r));
             progress.inc(1);
             r
         })
@@ -216,6 +222,15 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
     let names = p.dem.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ");
     if raster.nodata_count() == raster.data.len() {
         return Err(IngestError::Region(format!("{names}: the DEM holds no valid elevation (every sample is nodata)")));
+    }
+    let (outliers_clamped, jump) = dem::clamp_outliers(&mut raster, p.dem_outlier_m);
+    if outliers_clamped > 0 {
+        tracing::warn!(
+            samples = outliers_clamped,
+            largest_m = format!("{jump:.0}"),
+            "{names}: clamped isolated spikes or pits to their neighbours (inputs.dem_outlier_m sets how far off \
+             a sample may be; 0 keeps them)"
+        );
     }
     progress.phase("filling voids", 1);
     let voids_filled = dem::fill_voids(&mut raster);
@@ -301,6 +316,7 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
         grid: [nx, ny],
         elevation_m: [lo, hi],
         voids_filled,
+        outliers_clamped,
         model_size_mm,
         max_z_mm,
         osm: osm_counts,

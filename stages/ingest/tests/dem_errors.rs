@@ -356,3 +356,34 @@ fn ingest_stage_rejects_an_unknown_crs() {
     let msg = landscaper_ingest::run(&stage_params(&p), &landscaper_model::NoProgress).unwrap_err().to_string();
     assert!(msg.contains("lambert.tif") && msg.contains("2154"), "{msg}");
 }
+
+#[test]
+fn ingest_stage_rejects_elevations_off_the_earth() {
+    let (_d, p) = tmp("spike.tif");
+    let geo = Geo::ScaleTie(GEO_4326_AREA, (0.25, 0.25), (10.0, 50.0));
+    let mut v = [500i16; 32];
+    v[13] = 32767;
+    write_tiff::<colortype::GrayI16>(&p, 8, 4, &v, Compression::Uncompressed, Predictor::None, None, geo, None);
+    let e = landscaper_ingest::run(&stage_params(&p), &landscaper_model::NoProgress).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("spike.tif") && msg.contains("column 5, row 1") && msg.contains("-a_nodata 32767"), "{msg}");
+    assert!(e.is_input_error());
+}
+
+#[test]
+fn ingest_stage_clamps_an_isolated_spike() {
+    let (_d, p) = tmp("pit.tif");
+    let geo = Geo::ScaleTie(GEO_4326_AREA, (0.25, 0.25), (10.0, 50.0));
+    let mut v: Vec<i16> = (0..32).map(|i| 500 + 10 * (i % 8) as i16).collect();
+    v[8 + 4] = -9000;
+    write_tiff::<colortype::GrayI16>(&p, 8, 4, &v, Compression::Uncompressed, Predictor::None, None, geo, None);
+    let out = landscaper_ingest::run(&stage_params(&p), &landscaper_model::NoProgress).unwrap();
+    assert_eq!(out.summary.outliers_clamped, 1);
+    assert!(out.summary.elevation_m[0] >= 500.0, "{:?}", out.summary.elevation_m);
+    // Turned off, the pit stays and the terrain reaches down to it.
+    let mut params = stage_params(&p);
+    params.dem_outlier_m = 0.0;
+    let out = landscaper_ingest::run(&params, &landscaper_model::NoProgress).unwrap();
+    assert_eq!(out.summary.outliers_clamped, 0);
+    assert!(out.summary.elevation_m[0] < 0.0, "{:?}", out.summary.elevation_m);
+}

@@ -1,7 +1,9 @@
 //! The DEM reader must never panic: every shared DEM is read truncated at 20
 //! lengths and with 200 deterministic pseudo-random byte corruptions, and
 //! each case must return (Ok or Err) without any panic, not even one caught
-//! inside the reader. A panic is reported with the file and the case.
+//! inside the reader. A panic is reported with the file and the case. Every
+//! truncation must be an error; a flipped byte may be undetectable (inside
+//! raw samples, or a tag nobody reads), so corruptions may read.
 
 mod common_data;
 
@@ -96,7 +98,11 @@ fn fuzz_file(rel: &str, seed: u64) {
     }
     for len in lengths {
         let name = format!("{rel} truncated to {len} bytes");
-        *outcomes.entry(run_case(dir.path(), &file_name, &name, &orig[..len])).or_default() += 1;
+        let outcome = run_case(dir.path(), &file_name, &name, &orig[..len]);
+        // Truncation breaks the structure (header, directory, strips or
+        // tiles, the .hgt size): it is always an error, never a raster.
+        assert_ne!(outcome, "ok", "{name} was read as a raster");
+        *outcomes.entry(outcome).or_default() += 1;
     }
     // 200 corruptions of 1-4 bytes; even cases hit the first 2 KiB (header,
     // IFD and tag values), odd cases anywhere.

@@ -186,6 +186,17 @@ pub struct Inputs {
     /// OpenStreetMap files (`.osm.pbf` or `.osm` XML).
     #[serde(default)]
     pub osm: Vec<PathBuf>,
+    /// A DEM sample further than this (m) above the highest or below the
+    /// lowest of its neighbours (or twice their spread, if more) is an
+    /// isolated spike or pit and is clamped to their median; 0 keeps every
+    /// sample. Elevations outside −11000 to 9000 m are an error either way.
+    #[serde(default = "d_dem_outlier")]
+    #[schemars(range(min = 0.0))]
+    pub dem_outlier_m: f64,
+}
+
+fn d_dem_outlier() -> f64 {
+    150.0
 }
 
 /// Triangulation parameters (paper section 4).
@@ -639,6 +650,7 @@ impl Config {
             }
         }
         let non_negative = [
+            ("inputs.dem_outlier_m", self.inputs.dem_outlier_m),
             ("base_thickness_mm", self.base_thickness_mm),
             ("fit_offset_mm", self.fit_offset_mm),
             ("min_overlap_mm2", self.min_overlap_mm2),

@@ -5,6 +5,8 @@
 //!   raw SRTM `.hgt` tiles natively, and with the `gdal` feature every
 //!   other format GDAL knows.
 //! * [`mosaic`] joins rasters on a common lattice.
+//! * [`check_range`] rejects elevations no place on Earth has;
+//!   [`clamp_outliers`] clamps isolated spikes and pits.
 //! * [`fill_voids`] interpolates enclosed nodata voids.
 //! * [`resample`] warps a raster onto a north-up grid in another CRS.
 //!
@@ -22,12 +24,14 @@ mod geotiff;
 mod hgt;
 mod lzw;
 mod mosaic;
+mod outliers;
 mod resample;
 mod voids;
 
 #[cfg(feature = "gdal")]
 pub use gdal_reader::read_dem_gdal;
 pub use mosaic::mosaic;
+pub use outliers::{check_range, clamp_outliers, EARTH_RANGE_M};
 pub use resample::resample;
 pub use voids::fill_voids;
 
