@@ -21,7 +21,7 @@ fn real_dems_have_no_isolated_spikes() {
         let before = r.data.clone();
         let (n, largest) = clamp_outliers(&mut r, 150.0);
         assert_eq!(n, 0, "{rel}: {n} samples clamped, the largest {largest:.0} m off");
-        assert_eq!(r.data, before);
+        assert!(r.data.iter().zip(&before).all(|(a, b)| a.to_bits() == b.to_bits()), "{rel}: samples changed");
         // One spike planted in the middle is found.
         let i = r.height / 2 * r.width + r.width / 2;
         if !r.data[i].is_nan() {
