@@ -28,17 +28,8 @@ fn main() {
         let cmp = slicer::compare(&sessions, &gcode, &landscaper::pipeline::pack_params(&cfg))
             .unwrap_or_else(|e| panic!("{arg}: {e}"));
         for c in cmp {
+            println!("{arg:>24} {c}");
             let (g, t) = c.errors();
-            println!(
-                "{arg:>24} {:>16}: ours {:8.1} g {:8.1} min, PrusaSlicer {:8.1} g {:8.1} min ({:+4.0} %, {:+4.0} %)",
-                c.session,
-                c.ours.0,
-                c.ours.1,
-                c.slicer.0,
-                c.slicer.1,
-                g * 100.0,
-                t * 100.0
-            );
             all.push((g, t));
         }
     }

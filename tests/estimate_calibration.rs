@@ -32,17 +32,8 @@ fn the_estimate_follows_prusaslicer_on_the_demo() {
     let cmp = landscaper_pack::slicer::compare(&sessions, dir.path(), &p).expect("slice");
     let mut worst = (0.0f64, 0.0f64);
     for c in &cmp {
+        println!("{c}");
         let (g, t) = c.errors();
-        println!(
-            "{:>16}: ours {:7.1} g {:7.1} min, PrusaSlicer {:7.1} g {:7.1} min ({:+.0} %, {:+.0} %)",
-            c.session,
-            c.ours.0,
-            c.ours.1,
-            c.slicer.0,
-            c.slicer.1,
-            g * 100.0,
-            t * 100.0
-        );
         let base = c.session.ends_with("-base");
         let tol = if base { 0.10 } else { 0.35 };
         assert!(g.abs() <= tol && t.abs() <= tol, "{}: filament {g:+.2}, time {t:+.2} (tolerance {tol})", c.session);

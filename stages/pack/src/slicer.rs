@@ -136,6 +136,24 @@ impl Comparison {
     }
 }
 
+impl std::fmt::Display for Comparison {
+    /// One table row: both estimates and the errors in per cent.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (g, t) = self.errors();
+        write!(
+            f,
+            "{:>16}: ours {:8.1} g {:8.1} min, PrusaSlicer {:8.1} g {:8.1} min ({:+4.0} %, {:+4.0} %)",
+            self.session,
+            self.ours.0,
+            self.ours.1,
+            self.slicer.0,
+            self.slicer.1,
+            g * 100.0,
+            t * 100.0
+        )
+    }
+}
+
 /// Slices every session file (a 3MF, with our filament in g and print
 /// minutes for it) in parallel, G-code into `scratch`, and compares.
 pub fn compare(
