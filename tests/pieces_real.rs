@@ -87,11 +87,14 @@ fn crumb_edges(seg: &SegmentOutput, piece: &DesignedPiece, off: f64) -> SegGrid 
     SegGrid::new(segs(&MultiPolygon(gone.0.into_iter().filter(|g| g.unsigned_area() > 1e-6).collect())))
 }
 
-/// Which session files PrusaSlicer slices.
+/// Which session files PrusaSlicer slices (each takes 20–80 s, so CI
+/// slices a sample: every piece's mesh is checked by `--info` anyway, and
+/// `cargo run --release --example calibrate` slices every session).
 #[derive(Clone, Copy, PartialEq)]
 enum Slice {
-    All,
-    /// Those with a shell on pillars in them.
+    /// One session of each material: the one with the smallest file.
+    PerMaterial,
+    /// The smallest session with a shell on pillars in it.
     Shells,
     None,
 }
@@ -331,15 +334,25 @@ fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packe
     }
     assert!(out.join("assembly.png").exists() && out.join("sessions.svg").exists());
 
-    // PrusaSlicer slices every session file as it is: the settings are in the file,
+    // PrusaSlicer slices the sampled session files as they are: the settings are in the file,
     // and the pieces stay where the file puts them (the GUI does not rearrange on opening).
     if slice != Slice::None && tool("prusa-slicer") {
         let shells: Vec<&str> =
             d.pieces.iter().filter(|p| p.kind == PieceKind::Shell).map(|p| p.code.as_str()).collect();
+        let size = |s: &&landscaper::report::SessionRecord| std::fs::metadata(out.join(&s.file)).unwrap().len();
+        let mut picked: BTreeMap<&str, &landscaper::report::SessionRecord> = BTreeMap::new();
         for s in &report.sessions {
-            if slice == Slice::Shells && !s.pieces.iter().any(|c| shells.contains(&c.as_str())) {
-                continue;
+            let key = match slice {
+                Slice::Shells if s.pieces.iter().any(|c| shells.contains(&c.as_str())) => "shells",
+                Slice::Shells => continue,
+                _ => s.material.as_str(),
+            };
+            if picked.get(key).is_none_or(|o| size(&s) < size(o)) {
+                picked.insert(key, s);
             }
+        }
+        assert!(!picked.is_empty(), "no session to slice");
+        for s in picked.into_values() {
             let gcode = dir.path().join(format!("{}.gcode", s.index));
             let o = Command::new("prusa-slicer")
                 .args(["--export-gcode", "--dont-arrange", "--output"])
@@ -370,7 +383,7 @@ fn andorra_pieces_print_and_fit() {
     if shared_data("andorra/andorra.osm.pbf").is_none() {
         return;
     }
-    check_region(&root().join("configs/andorra.json"), Slice::All);
+    check_region(&root().join("configs/andorra.json"), Slice::PerMaterial);
 }
 
 /// The whole SRTM tile's Andorra at 1:50000 with every feature class: a
@@ -406,7 +419,7 @@ fn bayreuth_pieces_print_and_fit() {
     if shared_data("bayreuth/north-bayreuth.osm.pbf").is_none() {
         return;
     }
-    check_region(&root().join("configs/bayreuth.json"), Slice::All);
+    check_region(&root().join("configs/bayreuth.json"), Slice::PerMaterial);
 }
 
 #[test]

@@ -68,19 +68,32 @@ fn admesh_field(out: &str, key: &str) -> Option<i64> {
     out.lines().find(|l| l.trim_start().starts_with(key))?.split(':').nth(1)?.split_whitespace().next()?.parse().ok()
 }
 
+/// admesh finds no unmatched edges in `p` and fixes nothing.
+fn admesh_check(p: &Path) {
+    let out = Command::new("admesh").arg("--exact").arg(p).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}: {text}", p.display());
+    for key in ["Total disconnected", "Degenerate facets", "Edges fixed", "Backwards edges", "Facets removed"] {
+        assert_eq!(admesh_field(&text, key), Some(0), "admesh on {}: {key} in\n{text}", p.display());
+    }
+}
+
 /// Runs `admesh` and `prusa-slicer --info` (where installed) on every STL
 /// file given: admesh must find no unmatched edges and fix nothing, and
 /// PrusaSlicer must say `manifold = yes` for each.
 pub fn external_checks(stls: &[PathBuf]) {
     if tool("admesh") {
-        for p in stls {
-            let out = Command::new("admesh").arg("--exact").arg(p).output().unwrap();
-            let text = String::from_utf8_lossy(&out.stdout);
-            assert!(out.status.success(), "{}: {text}", p.display());
-            for key in ["Total disconnected", "Degenerate facets", "Edges fixed", "Backwards edges", "Facets removed"] {
-                assert_eq!(admesh_field(&text, key), Some(0), "admesh on {}: {key} in\n{text}", p.display());
+        // On two threads (admesh is single-threaded; CI has two cores).
+        let half = stls.len().div_ceil(2).max(1);
+        std::thread::scope(|scope| {
+            for chunk in stls.chunks(half) {
+                scope.spawn(move || {
+                    for p in chunk {
+                        admesh_check(p);
+                    }
+                });
             }
-        }
+        });
     }
     if tool("prusa-slicer") {
         for chunk in stls.chunks(200) {
