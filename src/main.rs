@@ -142,7 +142,15 @@ fn init_logging(verbose: u8, quiet: bool) {
     };
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(level));
-    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).with_target(false).init();
+    // Colours only for a terminal, and never with NO_COLOR set (https://no-color.org).
+    use std::io::IsTerminal;
+    let ansi = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_target(false)
+        .with_ansi(ansi)
+        .init();
 }
 
 fn run(cli: Cli) -> Result<(), Error> {
@@ -201,7 +209,12 @@ fn run(cli: Cli) -> Result<(), Error> {
             for (n, key) in keys {
                 let node = p.dag.node(n);
                 let deps: Vec<_> = p.dag.deps(n).into_iter().map(|d| p.dag.node(d).name).collect();
-                let cached = if store.contains(node.name, &key) { "yes" } else { "no" };
+                // A damaged blob is not a cached output: the build recomputes it.
+                let cached = match store.verify(node.name, &key) {
+                    None => "no",
+                    Some(Ok(())) => "yes",
+                    Some(Err(_)) => "damaged",
+                };
                 println!("{:<12} {:<64} {:<7} {}", node.name, key.hex(), cached, deps.join(", "));
             }
             Ok(())

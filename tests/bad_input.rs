@@ -110,3 +110,20 @@ fn osm_file_without_objects_in_the_region_is_a_warning() {
     assert!(stderr(&o).contains("no OSM objects of any feature class in the region"), "{}", stderr(&o));
     assert!(stderr(&o).contains("north-bayreuth.osm.pbf"), "{}", stderr(&o));
 }
+
+/// Log lines written to a file or a pipe carry no ANSI colour codes (only a
+/// terminal gets colours, and never with `NO_COLOR` set).
+#[test]
+fn logs_to_a_pipe_have_no_colour_codes() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = landscaper::demo::write_inputs(dir.path()).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_landscaper"))
+        .args(["-v", "check", cfg.to_str().unwrap(), "--no-cache"])
+        .env_remove("NO_COLOR")
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("INFO"), "the -v log is on stderr: {err}");
+    assert!(!err.contains('\u{1b}'), "colour codes in a pipe: {err:?}");
+}

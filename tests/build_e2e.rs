@@ -133,22 +133,35 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = landscaper(&["stages", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&o.stdout).to_string();
     assert!(text.contains(r["stages"][0]["key"].as_str().unwrap()) && text.contains("yes"), "{text}");
+    // A damaged blob is not shown as cached (the build would recompute it).
+    let key = r["stages"][5]["key"].as_str().unwrap();
+    let blob = cache.join(format!("v1/pack/{key}.blob"));
+    let mut bytes = std::fs::read(&blob).unwrap();
+    let mid = bytes.len() / 2;
+    bytes[mid] ^= 1;
+    std::fs::write(&blob, &bytes).unwrap();
+    let o = landscaper(&["stages", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    let line = text.lines().find(|l| l.starts_with("pack")).unwrap();
+    assert!(line.contains("damaged"), "{text}");
+    bytes[mid] ^= 1;
+    std::fs::write(&blob, &bytes).unwrap();
     let o = landscaper(&["cache", "gc", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("removed 0 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
     let o = landscaper(&["cache", "clear", "--cache-dir", cache.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("removed 6 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
 }
 
+/// Two DEM halves are read as one terrain. (What the town's data does
+/// downstream is the pieces test's; here the ingest stage alone, as `check`
+/// runs it.)
 #[test]
 fn bayreuth_from_two_dem_halves() {
     if shared_data("bayreuth/north-bayreuth.osm.pbf").is_none() {
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("out");
-    let o = build(&root().join("configs/bayreuth.json"), &out, &dir.path().join("c"), &[]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let s = &report(&out)["stages"][0]["summary"];
+    let cfg = landscaper_model::Config::load(&root().join("configs/bayreuth.json")).unwrap();
+    let s = landscaper::build::check(&cfg, None, true).unwrap();
     assert_eq!(s["dem_files"], 2);
     assert_eq!(s["crs"].as_str().unwrap(), "EPSG:32632 (WGS 84 / UTM zone 32N)");
     let b = s["classes"]["buildings"]["areas"].as_u64().unwrap();
@@ -173,6 +186,13 @@ fn a_region_outside_the_dem_is_an_input_error() {
     assert!(stderr(&o).contains("lies outside the DEM"), "{}", stderr(&o));
     assert!(!dir.path().join("o/report.json").exists(), "no output on failure");
 
+    // Longitude and latitude swapped: a valid region elsewhere, and a hint.
+    let swapped = text.replace("[1.56, 42.50, 1.62, 42.55]", "[42.50, 1.56, 42.55, 1.62]");
+    let cfg = write_config(dir.path(), "swapped.json", &swapped);
+    let o = landscaper(&["check", cfg.to_str().unwrap(), "--no-cache"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("with longitude and latitude swapped"), "{}", stderr(&o));
+
     // Partly inside: the message says how much. andorra_srtm3.tif ends at 1.78 E.
     let partly = text.replace("[1.56, 42.50, 1.62, 42.55]", "[1.74, 42.50, 1.82, 42.55]");
     let cfg = write_config(dir.path(), "partly.json", &partly);
@@ -183,7 +203,9 @@ fn a_region_outside_the_dem_is_an_input_error() {
 
 #[test]
 fn changing_one_parameter_reruns_only_the_stages_below_it() {
+    // A quarter of the example's area: which stages rerun does not depend on its size.
     let Some(base) = andorra_config("") else { return };
+    let base = base.replace("[1.56, 42.50, 1.62, 42.55]", "[1.56, 42.50, 1.59, 42.525]");
     let dir = tempfile::tempdir().unwrap();
     let (out, cache) = (dir.path().join("out"), dir.path().join("cache"));
     let run = |extra: &str| {

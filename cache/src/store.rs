@@ -164,6 +164,14 @@ impl Store {
         }
     }
 
+    /// Checks a blob as [`get`](Self::get) does, without decoding or
+    /// removing it: `None` when there is none, else whether it is whole
+    /// (the reason when it is not).
+    pub fn verify(&self, stage: &str, key: &Key) -> Option<Result<(), String>> {
+        let bytes = fs::read(self.path(stage, key)).ok()?;
+        Some(check(&bytes, key, true).map(|_| ()))
+    }
+
     /// Reads only a blob's summary (header and summary checksum checked, payload not read).
     pub fn summary(&self, stage: &str, key: &Key) -> Option<String> {
         let path = self.path(stage, key);
@@ -320,8 +328,13 @@ mod tests {
             let mut bad = good.clone();
             bad[i] ^= 0x40;
             fs::write(&path, &bad).unwrap();
+            assert!(matches!(s.verify("a", &k), Some(Err(_))), "verify: flipped byte {i}");
+            assert!(path.exists(), "verify leaves the blob");
             assert!(matches!(s.get("a", &k).unwrap(), Lookup::Corrupt(_)), "flipped byte {i}");
         }
+        assert_eq!(s.verify("a", &k), None);
+        fs::write(&path, &good).unwrap();
+        assert_eq!(s.verify("a", &k), Some(Ok(())));
         let mut padded = good.clone();
         padded.push(0);
         fs::write(&path, &padded).unwrap();

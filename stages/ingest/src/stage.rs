@@ -276,9 +276,17 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
     }
     if inside == 0 || missing == inside {
         let b = raster.bounds();
+        let r = lon_lat_box(&p.region);
+        // A bbox written as [lat, lon, …] is a valid region elsewhere on Earth.
+        let swapped = raster.crs.is_geographic() && r[1] >= b[0] && r[3] <= b[2] && r[0] >= b[1] && r[2] <= b[3];
         return Err(IngestError::Region(format!(
-            "the region lies outside the DEM {names} (DEM bounds {:.4} {:.4} {:.4} {:.4} in {}); choose a region inside it or give a DEM that covers it",
-            b[0], b[1], b[2], b[3], raster.crs
+            "the region (lon {:.4}..{:.4}, lat {:.4}..{:.4}) lies outside the DEM {names} (DEM bounds {:.4} {:.4} {:.4} {:.4} in {}); {}",
+            r[0], r[2], r[1], r[3], b[0], b[1], b[2], b[3], raster.crs,
+            if swapped {
+                "with longitude and latitude swapped it lies inside the DEM: write the bbox as [lon_min, lat_min, lon_max, lat_max]"
+            } else {
+                "choose a region inside it or give a DEM that covers it"
+            }
         )));
     }
     if missing > 0 {
@@ -351,6 +359,13 @@ fn row_inside(poly: &Polygon<f64>, y: f64, x0: f64, spacing: f64, nx: usize) -> 
         }
     }
     cols.into_iter()
+}
+
+/// The lon/lat bounding box of a region ring: `[lon_min, lat_min, lon_max, lat_max]`.
+fn lon_lat_box(ring: &[[f64; 2]]) -> [f64; 4] {
+    ring.iter().fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, q| {
+        [b[0].min(q[0]), b[1].min(q[1]), b[2].max(q[0]), b[3].max(q[1])]
+    })
 }
 
 fn ring_center(ring: &[[f64; 2]]) -> [f64; 2] {
