@@ -148,3 +148,12 @@ fn a_longest_edge_too_short() {
     fails_with(&with("0"), "check", &["triangulation.max_edge_mm", "at least 0.5 mm", "got 0"]);
     fails_with(&with("0.01"), "build", &["triangulation.max_edge_mm"]);
 }
+
+#[test]
+fn a_tag_rule_with_two_equals_signs() {
+    let text = OK.replace(
+        "\"inputs\"",
+        r##""features": [{ "name": "forest", "kind": "area", "tags": ["landuse==forest"], "color": "#2e7d32" }], "inputs""##,
+    );
+    fails_with(&text, "check", &["landuse==forest", "write one `=`", "`landuse=forest`"]);
+}

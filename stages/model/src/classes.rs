@@ -117,6 +117,14 @@ impl TagRule {
         if key.is_empty() || values.iter().any(|v| v.is_empty()) {
             return Err(format!("tag rule `{s}` is not valid; write `key`, `key=*`, `key=value` or `key=v1|v2`"));
         }
+        // `landuse==forest` would select the value `=forest`, which nothing has.
+        if let Some(v) = values.iter().find(|v| v.contains('=')) {
+            let fixed = format!("{key}={}", v.trim_start_matches('='));
+            return Err(format!("tag rule `{s}` has `=` in the value `{v}`; write one `=`, as in `{fixed}`"));
+        }
+        if key.contains(|c: char| c.is_whitespace() || c == '|') {
+            return Err(format!("tag rule `{s}`: the key `{key}` has a space or `|` in it; write `key=v1|v2`"));
+        }
         Ok(TagRule { key: key.to_string(), values })
     }
 
