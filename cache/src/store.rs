@@ -103,11 +103,6 @@ impl Store {
         self.root.join(stage).join(format!("{}.blob", key.hex()))
     }
 
-    /// Whether a blob for this key exists (without checking it).
-    pub fn contains(&self, stage: &str, key: &Key) -> bool {
-        self.path(stage, key).is_file()
-    }
-
     /// Stores a blob atomically.
     pub fn put(&self, stage: &str, key: &Key, summary: &str, payload: &[u8]) -> Result<(), StoreError> {
         let dir = self.root.join(stage);
@@ -378,7 +373,11 @@ mod tests {
         let live = key("2");
         let (removed, _) = s.gc(&|stage, k| stage == "a" && *k == live).unwrap();
         assert_eq!(removed, 3);
-        assert!(s.contains("a", &live) && !s.contains("a", &key("1")) && !s.contains("b", &key("1")));
+        assert!(
+            s.verify("a", &live) == Some(Ok(()))
+                && s.verify("a", &key("1")).is_none()
+                && s.verify("b", &key("1")).is_none()
+        );
         assert_eq!(s.clear().unwrap().0, 1);
         assert_eq!(s.stats().unwrap().total(), (0, 0));
     }
