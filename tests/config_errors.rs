@@ -157,3 +157,23 @@ fn a_tag_rule_with_two_equals_signs() {
     );
     fails_with(&text, "check", &["landuse==forest", "write one `=`", "`landuse=forest`"]);
 }
+
+/// A bow-tie region (its two halves cancel: area about 0) was once accepted.
+#[test]
+fn a_region_polygon_that_crosses_itself() {
+    let text = OK.replace(
+        r#""bbox": [1.56, 42.50, 1.62, 42.55]"#,
+        r#""polygon": [[1.56, 42.50], [1.62, 42.55], [1.62, 42.50], [1.56, 42.55]]"#,
+    );
+    fails_with(&text, "check", &["region.polygon", "crosses edge 3", "without crossing edges"]);
+    fails_with(&text, "build", &["region.polygon", "crosses"]);
+}
+
+#[test]
+fn a_tag_rule_with_a_space_in_its_key() {
+    let text = OK.replace(
+        "\"inputs\"",
+        r##""features": [{ "name": "forest", "kind": "area", "tags": ["land use=forest"], "color": "#2e7d32" }], "inputs""##,
+    );
+    fails_with(&text, "check", &["features[0]", "land use=forest", "has a space"]);
+}

@@ -17,6 +17,7 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::classes::{default_feature_classes, FeatureClass};
+use crate::fields::{check_name, check_simple};
 
 /// A whole model description.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -613,6 +614,9 @@ impl Config {
                 ));
             }
         }
+        if let Region::Polygon(_) = self.region {
+            check_simple(&ring).map_err(|m| bad("region.polygon", m))?;
+        }
         if let Region::Bbox([x0, y0, x1, y1]) = self.region {
             if x0 >= x1 || y0 >= y1 {
                 return Err(bad("region.bbox", "must be [lon_min, lat_min, lon_max, lat_max] with min < max".into()));
@@ -743,25 +747,4 @@ impl Config {
         }
         Ok(())
     }
-}
-
-/// A model's name becomes a folder and file names: one path component.
-fn check_name(name: &str) -> Result<(), String> {
-    let why = if name.is_empty() {
-        "is empty"
-    } else if name == "." || name == ".." {
-        "is a directory reference"
-    } else if name.contains(['/', '\\']) {
-        "contains a path separator"
-    } else if name.chars().any(char::is_control) {
-        "contains a control character"
-    } else if name.len() > 200 {
-        "is longer than 200 bytes"
-    } else {
-        return Ok(());
-    };
-    Err(format!(
-        "{name:?} {why}; the name becomes the output folder and file names: use letters, digits, `-`, `_` or \
-         spaces (set `output.dir` or `--out` to write elsewhere)"
-    ))
 }

@@ -6,6 +6,7 @@
 //! * [`width`]: the parts of an area too narrow to print.
 pub mod classes;
 pub mod config;
+mod fields;
 pub mod limits;
 pub mod terrain;
 pub mod width;
