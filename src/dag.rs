@@ -213,17 +213,18 @@ impl Dag {
         let mut run = Run { outputs: BTreeMap::new(), records: BTreeMap::new() };
         // Hits are known up front; a stage is decoded only when needed.
         for (n, key) in &order {
-            if let Some(summary) = store.and_then(|s| s.summary(self.graph[*n].name, key)) {
-                let summary = serde_json::from_str(&summary).unwrap_or(serde_json::Value::Null);
-                let rec = StageRecord {
-                    name: self.graph[*n].name,
-                    cache: CacheState::Hit,
-                    key: key.hex(),
-                    seconds: 0.0,
-                    summary,
-                };
-                run.records.insert(*n, rec);
-            }
+            let name = self.graph[*n].name;
+            let summary = match store.and_then(|s| s.summary(name, key)) {
+                Some(Ok(summary)) => summary,
+                Some(Err(why)) => {
+                    tracing::warn!(stage = name, "damaged cache blob ({why}); recomputing");
+                    continue;
+                }
+                None => continue,
+            };
+            let summary = serde_json::from_str(&summary).unwrap_or(serde_json::Value::Null);
+            let rec = StageRecord { name, cache: CacheState::Hit, key: key.hex(), seconds: 0.0, summary };
+            run.records.insert(*n, rec);
         }
         // Every stage that is not a hit must run, and so must everything it needs.
         let mut needed: Vec<NodeIndex> = want.to_vec();

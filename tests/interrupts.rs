@@ -84,11 +84,15 @@ fn interrupted_and_killed_builds_leave_nothing_behind() {
     assert_eq!(mode, 0o644, "outputs follow the umask (022)");
     let want = files(&clean);
     let (out, cache) = (dir.path().join("out"), dir.path().join("cache"));
-    // Points across a cold build (the cache fills as they go, so later ones
-    // land in the output phase), alternately killed and terminated.
-    for k in 0..14u64 {
-        let signal = ["-KILL", "-TERM", "-KILL", "-INT"][k as usize % 4];
-        let code = interrupt(&out, &cache, signal, Duration::from_millis(150 + 700 * k));
+    // 24 points across a cold build (the cache fills as they go, so later
+    // ones land in the output phase): 20 `kill -9`, 2 SIGTERM, 2 SIGINT.
+    for k in 0..24u64 {
+        let signal = match k % 6 {
+            5 if k % 12 == 5 => "-TERM",
+            5 => "-INT",
+            _ => "-KILL",
+        };
+        let code = interrupt(&out, &cache, signal, Duration::from_millis(150 + 330 * k));
         if signal != "-KILL" {
             assert!(matches!(code, Some(130) | Some(0)), "{signal} at point {k}: exit {code:?}");
             if code == Some(130) {

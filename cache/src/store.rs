@@ -167,21 +167,30 @@ impl Store {
         Some(check(&bytes, key, true).map(|_| ()))
     }
 
-    /// Reads only a blob's summary (header and summary checksum checked, payload not read).
-    pub fn summary(&self, stage: &str, key: &Key) -> Option<String> {
+    /// Reads only a blob's summary (header and summary checksum checked,
+    /// payload not read): `None` when there is no blob, else the summary or
+    /// why the blob is damaged (empty, short, a bad header or checksum).
+    pub fn summary(&self, stage: &str, key: &Key) -> Option<Result<String, String>> {
         let path = self.path(stage, key);
-        let mut f = fs::File::open(path).ok()?;
+        let mut f = fs::File::open(&path).ok()?;
+        let damaged = |why: String| Some(Err(format!("{}: {why}", path.display())));
         let mut header = vec![0u8; HEADER_LEN];
-        f.read_exact(&mut header).ok()?;
-        let slen = u64::from_le_bytes(header[16..24].try_into().ok()?) as usize;
+        if let Err(e) = f.read_exact(&mut header) {
+            return damaged(format!("shorter than its header ({e})"));
+        }
+        let slen = u64::from_le_bytes(header[16..24].try_into().expect("8 bytes")) as usize;
         if slen > 64 << 20 {
-            return None;
+            return damaged(format!("a summary of {slen} bytes"));
         }
         let mut s = vec![0u8; slen];
-        f.read_exact(&mut s).ok()?;
+        if let Err(e) = f.read_exact(&mut s) {
+            return damaged(format!("shorter than its summary ({e})"));
+        }
         header.extend_from_slice(&s);
-        let (summary, _) = check(&header, key, false).ok()?;
-        Some(String::from_utf8_lossy(summary).into_owned())
+        match check(&header, key, false) {
+            Ok((summary, _)) => Some(Ok(String::from_utf8_lossy(summary).into_owned())),
+            Err(why) => damaged(why),
+        }
     }
 
     /// What the store holds, per stage.
@@ -302,7 +311,7 @@ mod tests {
             Lookup::Hit(b) => assert_eq!((b.summary.as_str(), b.payload.as_slice()), ("{\"n\":1}", &b"hello"[..])),
             other => panic!("{other:?}"),
         }
-        assert_eq!(s.summary("a", &key("1")).as_deref(), Some("{\"n\":1}"));
+        assert_eq!(s.summary("a", &key("1")), Some(Ok("{\"n\":1}".to_string())));
         assert_eq!(s.stats().unwrap().total(), (1, (HEADER_LEN + 7 + 5) as u64));
     }
 

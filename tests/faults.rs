@@ -1,0 +1,392 @@
+//! Bad inputs and faults, one table: broken input files (empty, truncated,
+//! garbage: GeoTIFF, OSM XML, OSM PBF), damaged cache blobs (a flipped byte,
+//! truncated, padded, empty), an unusable cache, an output folder that is a
+//! file or runs out of room, and leftovers of killed builds. Each case gives
+//! its exit code and a message naming what is wrong, never a panic, leaves
+//! no temporary file behind, and the next build (or the build itself, where
+//! it succeeds despite the fault) is byte-identical to a clean one. Two
+//! builds at once on one cache both succeed.
+
+mod common;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use common::stderr;
+
+/// Every file under `dir` by relative path; `report.json` without its
+/// per-stage cache records (hit or miss, seconds), which differ by design.
+fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().map(|e| e.unwrap()) {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+                continue;
+            }
+            let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
+            let mut bytes = std::fs::read(&p).unwrap();
+            if rel == "report.json" {
+                let mut v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+                v.as_object_mut().unwrap().remove("stages");
+                bytes = serde_json::to_vec(&v).unwrap();
+            }
+            out.insert(rel, bytes);
+        }
+    }
+    out
+}
+
+/// Temporary files (`.tmp*`) anywhere under `dir`.
+fn temporaries(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(rd) = std::fs::read_dir(&d) else { continue };
+        for e in rd.map(|e| e.unwrap()) {
+            if e.path().is_dir() {
+                stack.push(e.path());
+            } else if e.file_name().to_string_lossy().starts_with(".tmp") {
+                out.push(e.path().display().to_string());
+            }
+        }
+    }
+    out
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap().map(|e| e.unwrap()) {
+        let p = e.path();
+        if p.is_dir() {
+            copy_dir(&p, &to.join(e.file_name()));
+        } else {
+            std::fs::copy(&p, to.join(e.file_name())).unwrap();
+        }
+    }
+}
+
+/// What every case shares: the demo's inputs, a clean build's files and a
+/// cache a build has filled.
+struct Ctx {
+    inputs: PathBuf,
+    cache: PathBuf,
+    want: BTreeMap<String, Vec<u8>>,
+}
+
+/// Where one case runs: its folder, its output folder and its cache.
+struct Case {
+    dir: PathBuf,
+    out: PathBuf,
+    cache: PathBuf,
+}
+
+impl Case {
+    /// `landscaper build` of `config` into the case's out and cache, under `sh`
+    /// with `prefix` (e.g. a file size limit).
+    fn build(&self, config: &Path, prefix: &str) -> Output {
+        let cmd = format!(
+            "{prefix} exec {:?} build {:?} --out {:?} --cache-dir {:?}",
+            env!("CARGO_BIN_EXE_landscaper"),
+            config,
+            self.out,
+            self.cache
+        );
+        Command::new("sh").arg("-c").arg(cmd).env("NO_COLOR", "1").output().unwrap()
+    }
+
+    /// A copy of the demo's inputs with `file` replaced by `bytes`; the config.
+    fn inputs_with(&self, ctx: &Ctx, file: &str, bytes: &[u8]) -> PathBuf {
+        let dir = self.dir.join("input");
+        copy_dir(&ctx.inputs, &dir);
+        std::fs::write(dir.join(file), bytes).unwrap();
+        dir.join("demo.json")
+    }
+
+    /// A config reading the demo's DEM and the OSM file `osm` (written into the case).
+    fn osm_config(&self, ctx: &Ctx, name: &str, osm: &[u8]) -> PathBuf {
+        let dir = self.dir.join("input");
+        copy_dir(&ctx.inputs, &dir);
+        std::fs::write(dir.join(name), osm).unwrap();
+        let text =
+            std::fs::read_to_string(dir.join("demo.json")).unwrap().replace("\"demo.osm\"", &format!("{name:?}"));
+        std::fs::write(dir.join("broken.json"), text).unwrap();
+        dir.join("broken.json")
+    }
+
+    /// The case's cache: a copy of the filled one, `damage` applied to the
+    /// blob of `stage`.
+    fn damaged_cache(&self, ctx: &Ctx, stage: &str, damage: fn(&mut Vec<u8>)) {
+        copy_dir(&ctx.cache, &self.cache);
+        let dir = self.cache.join("v1").join(stage);
+        let blob = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.extension().is_some_and(|e| e == "blob"));
+        let blob = blob.unwrap_or_else(|| panic!("no {stage} blob in {}", dir.display()));
+        let mut bytes = std::fs::read(&blob).unwrap();
+        damage(&mut bytes);
+        std::fs::write(&blob, bytes).unwrap();
+    }
+}
+
+/// One row: how to set the case up (returning the config to build), the
+/// exit code and what stderr must say.
+struct Row {
+    name: &'static str,
+    setup: fn(&Ctx, &Case) -> (PathBuf, &'static str),
+    code: i32,
+    says: &'static [&'static str],
+}
+
+fn demo_config(ctx: &Ctx) -> PathBuf {
+    ctx.inputs.join("demo.json")
+}
+
+fn osm_pbf(ctx: &Ctx) -> Vec<u8> {
+    let pbf = ctx.inputs.parent().unwrap().join("demo.osm.pbf");
+    if !pbf.exists() {
+        let o =
+            Command::new("osmium").arg("cat").arg(ctx.inputs.join("demo.osm")).arg("-o").arg(&pbf).output().unwrap();
+        assert!(o.status.success(), "osmium cat: {}", String::from_utf8_lossy(&o.stderr));
+    }
+    std::fs::read(pbf).unwrap()
+}
+
+const DEM: &str = "demo_dem.tif";
+const OSM: &str = "demo.osm";
+
+fn rows() -> Vec<Row> {
+    vec![
+        Row { name: "empty DEM", setup: |x, c| (c.inputs_with(x, DEM, b""), ""), code: 2, says: &[DEM, "empty"] },
+        Row {
+            name: "truncated DEM",
+            setup: |x, c| {
+                let b = std::fs::read(x.inputs.join(DEM)).unwrap();
+                (c.inputs_with(x, DEM, &b[..b.len() / 2]), "")
+            },
+            code: 2,
+            says: &[DEM],
+        },
+        Row {
+            name: "garbage DEM",
+            setup: |x, c| (c.inputs_with(x, DEM, b"this is not a GeoTIFF at all, only text"), ""),
+            code: 2,
+            says: &[DEM],
+        },
+        Row { name: "empty OSM XML", setup: |x, c| (c.inputs_with(x, OSM, b""), ""), code: 2, says: &[OSM, "empty"] },
+        Row {
+            name: "truncated OSM XML",
+            setup: |x, c| {
+                let b = std::fs::read(x.inputs.join(OSM)).unwrap();
+                (c.inputs_with(x, OSM, &b[..b.len() / 2]), "")
+            },
+            code: 2,
+            says: &[OSM, "malformed OSM XML", "downloaded completely"],
+        },
+        Row {
+            name: "garbage OSM XML",
+            setup: |x, c| (c.inputs_with(x, OSM, b"<osm><node id='1' lat='x' lon='y'/></osm>"), ""),
+            code: 2,
+            says: &[OSM],
+        },
+        Row {
+            name: "truncated OSM PBF",
+            setup: |x, c| {
+                let b = osm_pbf(x);
+                (c.osm_config(x, "demo.osm.pbf", &b[..b.len() * 2 / 3]), "")
+            },
+            code: 2,
+            says: &["demo.osm.pbf"],
+        },
+        Row {
+            name: "garbage OSM PBF",
+            setup: |x, c| (c.osm_config(x, "demo.osm.pbf", &[0, 0, 0, 13, 0xff, 0xfe, 1, 2, 3, 4, 5, 6, 7, 8]), ""),
+            code: 2,
+            says: &["demo.osm.pbf"],
+        },
+        Row {
+            name: "a flipped byte in a cache blob",
+            setup: |x, c| {
+                c.damaged_cache(x, "pack", |b| {
+                    let i = b.len() / 2;
+                    b[i] ^= 0x5a
+                });
+                (demo_config(x), "")
+            },
+            code: 0,
+            says: &["cache blob", "recomputing"],
+        },
+        Row {
+            name: "a truncated cache blob",
+            setup: |x, c| {
+                c.damaged_cache(x, "segment", |b| b.truncate(b.len() / 3));
+                (demo_config(x), "")
+            },
+            code: 0,
+            says: &["cache blob", "recomputing"],
+        },
+        Row {
+            name: "a padded cache blob",
+            setup: |x, c| {
+                c.damaged_cache(x, "design", |b| b.extend_from_slice(&[0; 17]));
+                (demo_config(x), "")
+            },
+            code: 0,
+            says: &["cache blob", "recomputing"],
+        },
+        Row {
+            name: "an empty cache blob",
+            setup: |x, c| {
+                c.damaged_cache(x, "triangulate", Vec::clear);
+                (demo_config(x), "")
+            },
+            code: 0,
+            says: &["cache blob", "recomputing"],
+        },
+        Row {
+            name: "a cache folder that is a file",
+            setup: |x, c| {
+                std::fs::write(&c.cache, b"x").unwrap();
+                (demo_config(x), "")
+            },
+            code: 1,
+            says: &["cannot create the cache directory", "--no-cache"],
+        },
+        Row {
+            name: "an output folder that is a file",
+            setup: |x, c| {
+                std::fs::write(&c.out, b"x").unwrap();
+                (demo_config(x), "")
+            },
+            code: 2,
+            says: &["is a file, not a folder", "choose another --out"],
+        },
+        Row {
+            // A file size limit stands in for a full disk: writes fail part way.
+            name: "an output folder that runs out of room",
+            setup: |x, c| {
+                copy_dir(&x.cache, &c.cache);
+                (demo_config(x), "trap '' XFSZ; ulimit -f 400;")
+            },
+            code: 1,
+            says: &["cannot write", "File too large", "free some space"],
+        },
+        Row {
+            name: "temporary files of a killed build",
+            setup: |x, c| {
+                copy_dir(&x.cache, &c.cache);
+                std::fs::create_dir_all(c.out.join("sessions")).unwrap();
+                // No process has pid 999999999 (above Linux's pid_max): the writer is gone.
+                std::fs::write(c.out.join("sessions/.tmp-999999999-abc"), b"half a file").unwrap();
+                std::fs::write(c.cache.join("v1/pack/.tmp-999999999-0123456789ab-0"), b"half a blob").unwrap();
+                (demo_config(x), "")
+            },
+            code: 0,
+            says: &[],
+        },
+    ]
+}
+
+#[test]
+fn every_fault_gives_its_code_and_message_and_leaves_nothing_behind() {
+    if !common::tool("osmium") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let inputs = dir.path().join("inputs");
+    landscaper::demo::write_inputs(&inputs).unwrap();
+    let clean =
+        Case { dir: dir.path().join("clean"), out: dir.path().join("clean/out"), cache: dir.path().join("cache") };
+    let o = clean.build(&inputs.join("demo.json"), "");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ctx = Ctx { want: files(&clean.out), inputs, cache: clean.cache };
+    let mut failures = Vec::new();
+    for (i, row) in rows().into_iter().enumerate() {
+        let d = dir.path().join(format!("case{i}"));
+        std::fs::create_dir_all(&d).unwrap();
+        let case = Case { out: d.join("out"), cache: d.join("cache"), dir: d };
+        let (config, prefix) = (row.setup)(&ctx, &case);
+        let o = case.build(&config, prefix);
+        let err = stderr(&o);
+        let mut fail = |what: String| failures.push(format!("{}: {what}\n{err}", row.name));
+        if o.status.code() != Some(row.code) {
+            fail(format!("exit {:?}, not {}", o.status.code(), row.code));
+        }
+        if err.contains("panicked") {
+            fail("panicked".into());
+        }
+        for s in row.says.iter().filter(|s| !err.contains(**s)) {
+            fail(format!("stderr does not say {s:?}"));
+        }
+        let left: Vec<String> = [&case.out, &case.cache].iter().flat_map(|d| temporaries(d)).collect();
+        if !left.is_empty() {
+            fail(format!("left {left:?}"));
+        }
+        // The next build, with the demo's own inputs, as a clean one (a
+        // build that succeeded despite the fault is compared itself).
+        if row.code != 0 {
+            for p in [&case.out, &case.cache] {
+                if p.is_file() {
+                    std::fs::remove_file(p).unwrap();
+                }
+            }
+            let o = case.build(&demo_config(&ctx), "");
+            if !o.status.success() {
+                failures.push(format!("{}: the next build failed: {}", row.name, stderr(&o)));
+                continue;
+            }
+        }
+        let got = files(&case.out);
+        let differ: Vec<&String> =
+            ctx.want.iter().filter(|(rel, bytes)| got.get(*rel) != Some(bytes)).map(|(rel, _)| rel).collect();
+        if !differ.is_empty() || got.len() != ctx.want.len() {
+            failures.push(format!("{}: the next build differs from a clean one in {differ:?}", row.name));
+        }
+        if !temporaries(&case.out).is_empty() || !temporaries(&case.cache).is_empty() {
+            failures.push(format!("{}: temporary files after the next build", row.name));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// Two builds of one model at once, on one cache, into two folders: both
+/// finish, and both have a clean build's files.
+#[test]
+fn two_builds_at_once_on_one_cache() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = landscaper::demo::write_inputs(&dir.path().join("inputs")).unwrap();
+    let clean = Case { dir: dir.path().join("c"), out: dir.path().join("c/out"), cache: dir.path().join("c/cache") };
+    let o = Command::new(env!("CARGO_BIN_EXE_landscaper"))
+        .args(["build", "-q", "--no-cache", "--out"])
+        .arg(&clean.out)
+        .arg(&config)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let want = files(&clean.out);
+    let cache = dir.path().join("shared-cache");
+    let start = |out: &Path| {
+        Command::new(env!("CARGO_BIN_EXE_landscaper"))
+            .args(["build", "-q", "--out"])
+            .arg(out)
+            .arg("--cache-dir")
+            .arg(&cache)
+            .arg(&config)
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let (pa, pb) = (start(&a), start(&b));
+    for (p, out) in [(pa, &a), (pb, &b)] {
+        let o = p.wait_with_output().unwrap();
+        assert!(o.status.success(), "{}: {}", out.display(), stderr(&o));
+        assert!(files(out) == want, "{} differs from a clean build", out.display());
+        assert_eq!(temporaries(out), Vec::<String>::new());
+    }
+    assert_eq!(temporaries(&cache), Vec::<String>::new());
+}
