@@ -16,10 +16,7 @@ pub fn shared_data(rel: &str) -> Option<PathBuf> {
     if p.exists() {
         return Some(p);
     }
-    if landscaper_model::is_ci() {
-        panic!("missing test data {} (CI must see ../shared/data beside the checkout)", p.display());
-    }
-    eprintln!("skipped: missing test data {}", p.display());
+    landscaper_model::skip(&format!("missing test data {} (../shared/data beside the checkout)", p.display()));
     None
 }
 
@@ -57,10 +54,7 @@ pub fn tool(name: &str) -> bool {
     if Command::new(name).arg("--help").output().is_ok() {
         return true;
     }
-    if landscaper_model::is_ci() {
-        panic!("`{name}` is not installed, and CI must install it (.ci/run)");
-    }
-    eprintln!("note: `{name}` is not installed; skipping its checks (CI installs it)");
+    landscaper_model::skip(&format!("`{name}` is not installed: its checks"));
     false
 }
 

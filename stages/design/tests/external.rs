@@ -15,8 +15,7 @@ use landscaper_triangulate::synthetic::{poly, rect};
 fn available(tool: &str) -> bool {
     let ok = Command::new(tool).arg("--help").output().is_ok();
     if !ok {
-        assert!(!landscaper_model::is_ci(), "`{tool}` is not installed, and CI must install it (.ci/run)");
-        eprintln!("note: `{tool}` is not installed; skipping (CI installs it)");
+        landscaper_model::skip(&format!("`{tool}` is not installed"));
     }
     ok
 }

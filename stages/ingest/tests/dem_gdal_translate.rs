@@ -15,8 +15,7 @@ use landscaper_ingest::dem::{read_dem, Raster};
 fn have_gdal_translate() -> bool {
     let ok = Command::new("gdal_translate").arg("--version").output().is_ok_and(|o| o.status.success());
     if !ok {
-        assert!(!landscaper_model::is_ci(), "gdal_translate is not installed, and CI must install it (.ci/run)");
-        eprintln!("skipped: gdal_translate not found (apt-get install gdal-bin)");
+        landscaper_model::skip("gdal_translate is not installed (apt-get install gdal-bin)");
     }
     ok
 }

@@ -126,8 +126,7 @@ fn pbf_and_xml_agree() {
         return;
     };
     if !osmium_available() {
-        assert!(!landscaper_model::is_ci(), "osmium is not on PATH, and CI must install it (.ci/run)");
-        eprintln!("skipped: osmium not on PATH (apt-get install osmium-tool)");
+        landscaper_model::skip("osmium is not on PATH (apt-get install osmium-tool)");
         return;
     }
     let dir = tempfile::tempdir().unwrap();

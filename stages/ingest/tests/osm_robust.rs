@@ -104,8 +104,7 @@ fn corrupt_uncompressed_pbf() {
         return;
     };
     if !common_osm::osmium_available() {
-        assert!(!landscaper_model::is_ci(), "osmium is not on PATH, and CI must install it (.ci/run)");
-        eprintln!("skipped: osmium not on PATH (apt-get install osmium-tool)");
+        landscaper_model::skip("osmium is not on PATH (apt-get install osmium-tool)");
         return;
     }
     let dir = tempfile::tempdir().unwrap();

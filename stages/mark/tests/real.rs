@@ -17,8 +17,7 @@ fn check(config: &str) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let path = root.join(config);
     if !root.join("../shared/data").is_dir() {
-        assert!(!landscaper_model::is_ci(), "../shared/data is missing, and CI must have it");
-        eprintln!("SKIPPED: ../shared/data is missing, {config} not checked");
+        landscaper_model::skip(&format!("../shared/data is missing: {config} not checked"));
         return;
     }
     let cfg = Config::load(&path).expect("config loads");

@@ -23,3 +23,17 @@ pub use progress::{NoProgress, ProgressSink};
 pub fn is_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "0" && !v.eq_ignore_ascii_case("false"))
 }
+
+/// How many checks [`skip`] has skipped in this process.
+static SKIPPED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// A test's check that cannot run here (`what`: the missing data file or
+/// tool). In CI it is a failure (a panic naming it); elsewhere it is said on
+/// stderr past the test harness's capture, so it shows in a passing run,
+/// with the count so far in this test binary.
+pub fn skip(what: &str) {
+    assert!(!is_ci(), "{what}, and CI must have it (.ci/run installs the tools; ../shared/data holds the data)");
+    let n = SKIPPED.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "skipped: {what} (outside CI; {n} check(s) skipped in this test binary)");
+}

@@ -137,8 +137,7 @@ fn assembly_png_renders() {
 fn prusa_slicer_slices_a_session() {
     let found = std::process::Command::new("prusa-slicer").arg("--help").env("QT_QPA_PLATFORM", "offscreen").output();
     if found.is_err() {
-        assert!(!landscaper_model::is_ci(), "prusa-slicer is not installed, and CI is set");
-        println!("note: prusa-slicer is not on PATH; skipping the slicing test");
+        landscaper_model::skip("prusa-slicer is not on PATH: the slicing test");
         return;
     }
     let d = designed(vec![

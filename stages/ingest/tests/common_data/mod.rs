@@ -8,12 +8,6 @@ pub fn data_root() -> PathBuf {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data")).to_path_buf()
 }
 
-/// `true` when running under CI (env var `CI` set to anything but "" / "0" / "false").
-#[allow(dead_code)]
-pub fn on_ci() -> bool {
-    landscaper_model::is_ci()
-}
-
 /// The path of a data file relative to the data root, or `None` (after
 /// printing "skipped: missing <path>") when it is missing. Under CI a
 /// missing file is a test failure.
@@ -23,13 +17,6 @@ pub fn data_file(rel: &str) -> Option<PathBuf> {
     if p.is_file() {
         return Some(p);
     }
-    if on_ci() {
-        panic!(
-            "missing test data file {} (CI is set, so the shared data must be present; \
-             see /work/shared/data/README.md)",
-            p.display()
-        );
-    }
-    eprintln!("skipped: missing {}", p.display());
+    landscaper_model::skip(&format!("missing test data {} (see ../shared/data/README.md)", p.display()));
     None
 }

@@ -13,10 +13,7 @@ pub fn data_file(rel: &str) -> Option<PathBuf> {
     if path.is_file() {
         return Some(path);
     }
-    if landscaper_model::is_ci() {
-        panic!("missing test data file {} (expected the shared/ folder beside the project root)", path.display());
-    }
-    eprintln!("skipped: missing {}", path.display());
+    landscaper_model::skip(&format!("missing test data {} (the shared/ folder beside the checkout)", path.display()));
     None
 }
 
