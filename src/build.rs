@@ -141,7 +141,8 @@ pub fn check_inputs(cfg: &Config) -> Result<(), Error> {
 }
 
 /// What `check` found: the ingest stage's figures (DEM, model size,
-/// features per class).
+/// features per class) and, under `estimate`, what the model will cost
+/// ([`crate::plan`]).
 pub fn check(cfg: &Config, cache_dir: Option<&Path>, no_cache: bool) -> Result<serde_json::Value, Error> {
     check_inputs(cfg)?;
     // The inputs are read as a build reads them (garbage, truncation,
@@ -151,7 +152,17 @@ pub fn check(cfg: &Config, cache_dir: Option<&Path>, no_cache: bool) -> Result<s
     let mut p = Pipeline::new(cfg);
     let run = p.dag.run_only(store.as_ref(), &[p.ingest], true)?;
     let records = run.records(&p.dag);
-    Ok(records.into_iter().find(|r| r.name == "ingest").map(|r| r.summary).unwrap_or_default())
+    let mut summary = records.into_iter().find(|r| r.name == "ingest").map(|r| r.summary).unwrap_or_default();
+    let ingested: &landscaper_ingest::Ingested = run.output(p.ingest).expect("asked for");
+    let plan = crate::plan::plan(cfg, ingested);
+    summary["estimate"] = serde_json::json!({
+        "pieces": plan.pieces,
+        "sessions": plan.sessions,
+        "filament_g": plan.filament_g,
+        "print_minutes": plan.print_minutes,
+        "solid_base": !cfg.pillars.enabled,
+    });
+    Ok(summary)
 }
 
 /// Builds a model; returns the report that was written to `OUT/report.json`.
@@ -273,15 +284,20 @@ fn remove_stale(dir: &Path, exts: &[&str], keep: &std::collections::BTreeSet<Str
     }
 }
 
-/// Writes the print sessions (`OUT/sessions/<nn>-<material>.3mf` and `.stl`),
-/// `OUT/sessions.svg`, `OUT/assembly.svg` and `OUT/assembly.png`, and returns
-/// the sessions' report entries.
 /// Writes `bytes` to `rel` under `out` ([`write_atomic`]).
 fn write_out(out: &Path, rel: &str, bytes: &[u8]) -> Result<(), Error> {
     let path = out.join(rel);
-    write_atomic(&path, bytes).map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))
+    write_atomic(&path, bytes).map_err(|e| {
+        Error::Internal(format!(
+            "{}: cannot write: {e}; free some space on that disk or choose another --out (or output.dir)",
+            path.display()
+        ))
+    })
 }
 
+/// Writes the print sessions (`OUT/sessions/<nn>-<material>.3mf` and `.stl`),
+/// `OUT/sessions.svg`, `OUT/assembly.svg` and `OUT/assembly.png`, and returns
+/// the sessions' report entries.
 fn write_sessions(
     cfg: &Config,
     out: &Path,

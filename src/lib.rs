@@ -13,6 +13,7 @@ pub mod debug;
 pub mod demo;
 pub mod interrupt;
 pub mod pipeline;
+pub mod plan;
 pub mod progress;
 pub mod report;
 

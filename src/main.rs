@@ -291,6 +291,16 @@ fn check_lines(s: &serde_json::Value) -> String {
             .collect();
         out += &format!("features: {}\n", if list.is_empty() { "none".to_string() } else { list.join(", ") });
     }
+    let e = &s["estimate"];
+    if let (Some(pieces), Some(sessions)) = (e["pieces"].as_u64(), e["sessions"].as_u64()) {
+        out += &format!(
+            "estimate: about {pieces} pieces in {sessions} print sessions, {:.1} kg of filament, {:.0} h of \
+             printing (within about 30 %{}; the build reports the exact figures)\n",
+            f(&e["filament_g"]) / 1000.0,
+            f(&e["print_minutes"]) / 60.0,
+            if e["solid_base"] == false { ", for a solid base: shells on pillars take less" } else { "" }
+        );
+    }
     out
 }
 

@@ -142,15 +142,7 @@ impl Report {
                 CacheState::Hit => "hit",
                 CacheState::Miss => "miss",
             };
-            let mut summary = r.summary.to_string();
-            if summary.len() > 100 {
-                let mut cut = 97;
-                while !summary.is_char_boundary(cut) {
-                    cut -= 1;
-                }
-                summary.truncate(cut);
-                summary.push_str("...");
-            }
+            let summary = brief(r.name, &r.summary);
             s.push_str(&format!("{:<12} {:<5} {:<13} {:>9.3}  {}\n", r.name, cache, &r.key[..12], r.seconds, summary));
         }
         let t = &self.totals;
@@ -161,20 +153,22 @@ impl Report {
             t.filament_g / 1000.0,
             t.print_minutes / 60.0
         ));
+        if self.removed.iter().any(|r| !r.is_empty()) {
+            s.push_str("left out as too thin or small (report.json has each), or given to a neighbouring layer:\n");
+        }
         for r in self.removed.iter().filter(|r| !r.is_empty()) {
-            s.push_str(&format!(
-                "left out of {}: {} thin part(s) ({:.1} mm²), {} small feature(s), {} crumb piece(s) and {} crumb \
-                 island(s) ({:.1} mm²); {} part(s) ({:.1} mm²) given to neighbouring layers\n",
-                r.layer,
-                r.thin_parts,
-                r.thin_mm2,
-                r.small_features,
-                r.crumb_pieces,
-                r.crumb_islands,
-                r.crumb_mm2,
-                r.merged_parts,
-                r.merged_mm2
-            ));
+            let mut parts = Vec::new();
+            let mut add = |n: usize, what: &str, mm2: Option<f64>| {
+                if n > 0 {
+                    let area = mm2.map(|a| format!(" ({a:.1} mm²)")).unwrap_or_default();
+                    parts.push(format!("{n} {what}{area}"));
+                }
+            };
+            add(r.thin_parts, "thin part(s)", Some(r.thin_mm2));
+            add(r.small_features, "small feature(s)", None);
+            add(r.crumb_pieces + r.crumb_islands, "crumb(s)", Some(r.crumb_mm2));
+            add(r.merged_parts, "part(s) given to neighbouring layers", Some(r.merged_mm2));
+            s.push_str(&format!("  {}: {}\n", r.layer, parts.join(", ")));
         }
         if !self.unplaced.is_empty() {
             s.push_str(&format!("INCOMPLETE: {} piece(s) in no print session (see stderr):", self.unplaced.len()));
@@ -201,6 +195,51 @@ impl Report {
             "open first: preview.png (the model), assembly.png (where each piece goes), sessions/ (the plates)\n",
         );
         s
+    }
+}
+
+/// A stage's figures in a few words, for the closing table (report.json
+/// has them all).
+fn brief(stage: &str, s: &serde_json::Value) -> String {
+    let n = |v: &serde_json::Value| v.as_f64().unwrap_or(0.0);
+    let count = |v: &serde_json::Value| v.as_array().map_or(0, Vec::len);
+    match stage {
+        "ingest" => format!(
+            "{} × {} mm from a {} × {} DEM, {} OSM features kept",
+            n(&s["model_size_mm"][0]).round(),
+            n(&s["model_size_mm"][1]).round(),
+            s["dem_size"][0],
+            s["dem_size"][1],
+            s["osm"]["kept"].as_u64().unwrap_or(0)
+        ),
+        "triangulate" => format!(
+            "{} triangles, within {:.3} mm of the DEM",
+            s["triangles"].as_u64().unwrap_or(0),
+            n(&s["max_error_mm"])
+        ),
+        "mark" => format!(
+            "{} classes over {} triangles, {} overlaps decided by priority",
+            count(&s["classes"]),
+            s["triangles"].as_u64().unwrap_or(0),
+            s["overlaps_by_priority"].as_u64().unwrap_or(0)
+        ),
+        "segment" => format!(
+            "{} layers cut on {:.0} mm cells into {} pieces",
+            count(&s["layers"]),
+            n(&s["cell_mm"]),
+            count(&s["pieces"])
+        ),
+        "design" => {
+            let per_layer = s["pieces_per_layer"].as_object();
+            let pieces: u64 = per_layer.map_or(0, |m| m.values().filter_map(|v| v.as_u64()).sum());
+            format!("{pieces} solids, {} triangles", s["triangles"].as_u64().unwrap_or(0))
+        }
+        "pack" => format!(
+            "{} print sessions for {} pieces",
+            s["sessions"].as_u64().unwrap_or(0),
+            s["pieces"].as_u64().unwrap_or(0)
+        ),
+        _ => String::new(),
     }
 }
 

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::{external_checks, landscaper as run_cli, root, shared_data, stderr, tool};
-use geo::{Area, BooleanOps, BoundingRect, Contains, Distance, Euclidean, Intersects};
+use geo::{Area, BooleanOps, BoundingRect, Contains, Intersects};
 use geo_types::MultiPolygon;
 use landscaper::pipeline::{pack_params, Pipeline};
 use landscaper::report::Report;
@@ -233,6 +233,32 @@ fn check_config(cfg: Config, slice: Slice) {
         }
     }
     check_sessions(&cfg, &report, &out, d, run.output(p.pack).unwrap(), slice);
+    if !cfg.pillars.enabled {
+        // (the estimate takes the base as solid pieces, and says so)
+        assert_estimate(&cfg, &report, opts.cache_dir.as_deref());
+    }
+}
+
+/// `check`'s estimate, made before anything is cut, is within 30 % of what
+/// the build reports.
+fn assert_estimate(cfg: &Config, report: &Report, cache: Option<&Path>) {
+    let s = landscaper::build::check(cfg, cache, false).unwrap();
+    let e = &s["estimate"];
+    let t = &report.totals;
+    for (what, estimate, built) in [
+        ("pieces", e["pieces"].as_f64().unwrap(), t.pieces as f64),
+        ("sessions", e["sessions"].as_f64().unwrap(), t.sessions as f64),
+        ("filament (g)", e["filament_g"].as_f64().unwrap(), t.filament_g),
+        ("print time (min)", e["print_minutes"].as_f64().unwrap(), t.print_minutes),
+    ] {
+        let error = estimate / built - 1.0;
+        eprintln!(
+            "{}: check estimates {what} {estimate:.0}, the build has {built:.0} ({:+.0} %)",
+            cfg.name(),
+            100.0 * error
+        );
+        assert!(error.abs() <= 0.3, "{}: {what}: check estimates {estimate:.0}, the build has {built:.0}", cfg.name());
+    }
 }
 
 /// The print sessions: every piece in exactly one session, no two pieces of
@@ -273,6 +299,7 @@ fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packe
         Bed::Circle(c) => (c, c),
     };
     let m = params.margin_mm;
+    let mut scratch = Vec::new();
     let by_code: BTreeMap<&str, &landscaper_design::DesignedPiece> =
         d.pieces.iter().map(|p| (p.code.as_str(), p)).collect();
     for s in &packed.sessions {
@@ -304,8 +331,21 @@ fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packe
                 }
                 let overlap = a.footprint.intersection(&b.footprint).unsigned_area();
                 assert!(overlap < 1e-9, "session {}: {} and {} overlap by {overlap} mm²", s.index, a.code, b.code);
-                let dist = Euclidean.distance(&a.footprint, &b.footprint);
-                assert!(dist >= g - 1e-3, "session {}: {} and {} are {dist} mm apart", s.index, a.code, b.code);
+            }
+        }
+        // Apart footprints are nearest at a corner of one of them.
+        let fps: Vec<&MultiPolygon<f64>> = s.placements.iter().map(|p| &p.footprint).collect();
+        let owned = Owned::new(&fps);
+        let g = params.spacing_mm;
+        for (i, f) in fps.iter().enumerate() {
+            for c in rings(f).flat_map(|r| r.0.iter()) {
+                let dist = owned.others([c.x, c.y], i, g, &mut scratch);
+                assert!(
+                    dist >= g - 1e-3,
+                    "session {}: {} is {dist} mm from a neighbour",
+                    s.index,
+                    s.placements[i].code
+                );
             }
         }
         // The plate as written: inside the bed less its margin, and the height limit.

@@ -233,6 +233,12 @@ fn printable(p: &SegParams) -> Result<(fit::Printable, f64), SegError> {
     }
 }
 
+/// The side of the grid cells (mm): the largest square in the bed less
+/// its margin.
+pub fn cell_mm(p: &SegParams) -> Result<f64, SegError> {
+    printable(p).map(|(_, cell)| cell)
+}
+
 /// Segments every layer. Deterministic: the same input gives identical output.
 pub fn segment(layers: &[Layer], p: &SegParams, progress: &dyn ProgressSink) -> Result<Segmented, SegError> {
     let (area, cell) = printable(p)?;
