@@ -271,6 +271,21 @@ fn check_lines(s: &serde_json::Value) -> String {
     if let Some([w, d]) = s["model_size_mm"].as_array().map(|a| [f(&a[0]), f(&a[1])]) {
         out += &format!("model: {w:.0} × {d:.0} mm, up to {:.0} mm tall\n", f(&s["max_z_mm"]));
     }
+    if let (Some(r), Some(b)) = (s["region_lon_lat"].as_array(), s["dem_bounds"].as_array()) {
+        let (r, b): (Vec<f64>, Vec<f64>) = (r.iter().map(f).collect(), b.iter().map(f).collect());
+        out += &format!(
+            "region: lon {:.4}..{:.4}, lat {:.4}..{:.4}; the DEM covers {:.4}..{:.4}, {:.4}..{:.4} in {}\n",
+            r[0],
+            r[2],
+            r[1],
+            r[3],
+            b[0],
+            b[2],
+            b[1],
+            b[3],
+            s["dem_crs"].as_str().unwrap_or("?")
+        );
+    }
     if let Some(e) = s["elevation_m"].as_array() {
         let grid = &s["grid"];
         out += &format!(

@@ -201,6 +201,23 @@ fn a_region_outside_the_dem_is_an_input_error() {
     assert!(stderr(&o).contains("% of the region is covered"), "{}", stderr(&o));
 }
 
+/// What `check` prints before a build: the region's and the DEM's extent,
+/// the model's size, and what it will cost.
+#[test]
+fn check_prints_the_extents_and_an_estimate() {
+    let Some(text) = andorra_config("") else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "m.json", &text);
+    let o = landscaper(&["check", cfg.to_str().unwrap(), "--no-cache"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let region = "region: lon 1.5600..1.6200, lat 42.5000..42.5500; the DEM covers";
+    assert!(out.contains(region) && out.contains("EPSG:4326"), "{out}");
+    assert!(out.contains("model: 502 × 563 mm"), "{out}");
+    let line = out.lines().find(|l| l.starts_with("estimate: about ")).unwrap_or_else(|| panic!("{out}"));
+    assert!(line.contains("pieces in") && line.contains("kg of filament") && line.contains("h of printing"), "{line}");
+}
+
 #[test]
 fn changing_one_parameter_reruns_only_the_stages_below_it() {
     // A quarter of the example's area: which stages rerun does not depend on its size.

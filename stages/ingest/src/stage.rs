@@ -15,7 +15,7 @@ use crate::osm;
 use crate::proj::Crs;
 
 /// Bumped when ingest's output changes for the same inputs and parameters.
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 /// Which objects a class takes and how paths are widened: the part of a
 /// feature class that ingest reads.
@@ -167,6 +167,11 @@ pub struct IngestSummary {
     pub dem_size: [usize; 2],
     /// CRS of the source DEM.
     pub dem_crs: String,
+    /// The source DEM's pixel centres' extent `[x_min, y_min, x_max, y_max]`
+    /// in its CRS (degrees for a geographic DEM).
+    pub dem_bounds: [f64; 4],
+    /// The region's `[lon_min, lat_min, lon_max, lat_max]`.
+    pub region_lon_lat: [f64; 4],
     /// Local metric CRS of the model.
     pub crs: String,
     /// Grid spacing in metres.
@@ -319,6 +324,8 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
         dem_files: p.dem.len(),
         dem_size,
         dem_crs: raster.crs.to_string(),
+        dem_bounds: raster.bounds(),
+        region_lon_lat: lon_lat_box(&p.region),
         crs: crs.to_string(),
         spacing_m: spacing,
         grid: [nx, ny],
