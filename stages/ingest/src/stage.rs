@@ -245,10 +245,12 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
         Some(s) => Crs::parse(s)?,
         None => Crs::utm_for(center[0], center[1]),
     };
-    if crs.is_geographic() {
-        return Err(IngestError::Region(
-            "config `crs`: the model CRS must be metric (a UTM zone such as EPSG:32631), not geographic".into(),
-        ));
+    if !crs.is_metric() {
+        return Err(IngestError::Region(format!(
+            "config `crs`: the model CRS must be projected in metres (a UTM zone such as EPSG:32631, or a \
+             national grid such as EPSG:2154), not {crs}, which is {}",
+            if crs.is_geographic() { "geographic" } else { "in feet" }
+        )));
     }
     let region_map = project_ring(&p.region, crs);
     let rb = region_map.bounding_rect().expect("the region has points");

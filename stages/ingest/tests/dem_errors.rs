@@ -267,17 +267,21 @@ fn crs_variants() {
         write(&[1, 1, 0, 4, 1024, 0, 1, 1, 2048, 0, 1, 4326, 3072, 0, 1, 32767, 3074, 0, 1, 16031]).unwrap().crs,
         Crs::Utm { zone: 31, north: true }
     );
+    // National grids are read (proj4rs): Lambert-93, NAD83.
+    assert_eq!(write(&[1, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 2154]).unwrap().crs.epsg(), 2154);
+    assert_eq!(write(&[1, 1, 0, 2, 1024, 0, 1, 2, 2048, 0, 1, 4269]).unwrap().crs.epsg(), 4269);
+    // Codes no table has, and user-defined ones.
     for keys in [
-        &[1u16, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 3857][..],
+        &[1u16, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 9999][..],
         &[1, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 32767],
-        &[1, 1, 0, 2, 1024, 0, 1, 2, 2048, 0, 1, 4269],
+        &[1, 1, 0, 2, 1024, 0, 1, 2, 2048, 0, 1, 5000],
         &[1, 1, 0, 1, 1024, 0, 1, 3],
     ] {
         let e = write(keys).unwrap_err();
         assert!(matches!(e, DemError::UnsupportedCrs { .. }), "{e:?}");
         assert!(e.to_string().contains("crs.tif") && e.to_string().contains("gdalwarp"), "{e}");
     }
-    assert!(write(&[1, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 3857]).unwrap_err().to_string().contains("3857"));
+    assert!(write(&[1, 1, 0, 2, 1024, 0, 1, 1, 3072, 0, 1, 9999]).unwrap_err().to_string().contains("9999"));
 }
 
 #[test]

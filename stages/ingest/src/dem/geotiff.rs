@@ -204,8 +204,9 @@ impl GeoKeys {
     fn crs(&self, path: &Path) -> Result<Crs, DemError> {
         let unsupported = |reason: String| DemError::UnsupportedCrs { path: path.to_path_buf(), reason };
         let from_epsg = |code: u16, what: &str| {
-            Crs::from_epsg(code as u32)
-                .map_err(|_| unsupported(format!("{what} EPSG:{code} is not one of the supported CRSs")))
+            Crs::from_epsg(code as u32).map_err(|_| {
+                unsupported(format!("{what} EPSG:{code} has no definition the projection library can use"))
+            })
         };
         if !self.present {
             return Err(unsupported(
