@@ -210,7 +210,7 @@ impl Dag {
 
     fn run_with(&mut self, store: Option<&Store>, want: &[NodeIndex], quiet: bool, all: bool) -> Result<Run, RunError> {
         let order = self.resolve()?;
-        let mut run = Run { outputs: BTreeMap::new(), records: BTreeMap::new() };
+        let mut run = Run { outputs: BTreeMap::new(), records: BTreeMap::new(), store_failed: false };
         // Hits are known up front; a stage is decoded only when needed.
         for (n, key) in &order {
             let name = self.graph[*n].name;
@@ -278,8 +278,16 @@ impl Dag {
         progress.finish();
         let seconds = start.elapsed().as_secs_f64();
         if let Some(store) = store {
-            if let Err(e) = store.put(node.name, &key, &summary, &bytes) {
-                tracing::warn!(stage = node.name, "could not store the output: {e}");
+            match store.put(node.name, &key, &summary, &bytes) {
+                Err(e) if !run.store_failed => {
+                    run.store_failed = true;
+                    tracing::warn!(
+                        stage = node.name,
+                        "could not store the output: {e}; the build goes on without the cache"
+                    )
+                }
+                Err(e) => tracing::debug!(stage = node.name, "could not store the output: {e}"),
+                Ok(()) => {}
             }
         }
         let summary = serde_json::from_str(&summary).unwrap_or(serde_json::Value::Null);
@@ -294,6 +302,9 @@ impl Dag {
 pub struct Run {
     outputs: BTreeMap<NodeIndex, Output>,
     records: BTreeMap<NodeIndex, StageRecord>,
+    /// Whether storing an output has failed (a read-only or full cache):
+    /// the warning is given once.
+    store_failed: bool,
 }
 
 impl Run {

@@ -1,6 +1,6 @@
 //! Bad inputs and faults, one table: broken input files (empty, truncated,
 //! garbage: GeoTIFF, OSM XML, OSM PBF), damaged cache blobs (a flipped byte,
-//! truncated, padded, empty), an unusable cache, an output folder that is a
+//! truncated, padded, empty), an unusable or read-only cache, an output folder that is a
 //! file or runs out of room, and leftovers of killed builds. Each case gives
 //! its exit code and a message naming what is wrong, never a panic, leaves
 //! no temporary file behind, and the next build (or the build itself, where
@@ -11,6 +11,7 @@
 mod common;
 
 use std::collections::BTreeMap;
+use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -86,16 +87,11 @@ struct Case {
 }
 
 impl Case {
-    /// `landscaper build` of `config` into the case's out and cache, under `sh`
-    /// with `prefix` (e.g. a file size limit).
+    /// `landscaper build` of `config` into the case's out and cache, under
+    /// `sh`: `prefix` runs the binary ([`exec`], after a file size limit, or
+    /// as another user).
     fn build(&self, config: &Path, prefix: &str) -> Output {
-        let cmd = format!(
-            "{prefix} exec {:?} build {:?} --out {:?} --cache-dir {:?}",
-            env!("CARGO_BIN_EXE_landscaper"),
-            config,
-            self.out,
-            self.cache
-        );
+        let cmd = format!("{prefix} build {:?} --out {:?} --cache-dir {:?}", config, self.out, self.cache);
         Command::new("sh").arg("-c").arg(cmd).env("NO_COLOR", "1").output().unwrap()
     }
 
@@ -138,9 +134,14 @@ impl Case {
 /// exit code and what stderr must say.
 struct Row {
     name: &'static str,
-    setup: fn(&Ctx, &Case) -> (PathBuf, &'static str),
+    setup: fn(&Ctx, &Case) -> (PathBuf, String),
     code: i32,
     says: &'static [&'static str],
+}
+
+/// Runs the binary under test.
+fn exec() -> String {
+    format!("exec {:?}", env!("CARGO_BIN_EXE_landscaper"))
 }
 
 fn demo_config(ctx: &Ctx) -> PathBuf {
@@ -162,35 +163,40 @@ const OSM: &str = "demo.osm";
 
 fn rows() -> Vec<Row> {
     vec![
-        Row { name: "empty DEM", setup: |x, c| (c.inputs_with(x, DEM, b""), ""), code: 2, says: &[DEM, "empty"] },
+        Row { name: "empty DEM", setup: |x, c| (c.inputs_with(x, DEM, b""), exec()), code: 2, says: &[DEM, "empty"] },
         Row {
             name: "truncated DEM",
             setup: |x, c| {
                 let b = std::fs::read(x.inputs.join(DEM)).unwrap();
-                (c.inputs_with(x, DEM, &b[..b.len() / 2]), "")
+                (c.inputs_with(x, DEM, &b[..b.len() / 2]), exec())
             },
             code: 2,
             says: &[DEM],
         },
         Row {
             name: "garbage DEM",
-            setup: |x, c| (c.inputs_with(x, DEM, b"this is not a GeoTIFF at all, only text"), ""),
+            setup: |x, c| (c.inputs_with(x, DEM, b"this is not a GeoTIFF at all, only text"), exec()),
             code: 2,
             says: &[DEM],
         },
-        Row { name: "empty OSM XML", setup: |x, c| (c.inputs_with(x, OSM, b""), ""), code: 2, says: &[OSM, "empty"] },
+        Row {
+            name: "empty OSM XML",
+            setup: |x, c| (c.inputs_with(x, OSM, b""), exec()),
+            code: 2,
+            says: &[OSM, "empty"],
+        },
         Row {
             name: "truncated OSM XML",
             setup: |x, c| {
                 let b = std::fs::read(x.inputs.join(OSM)).unwrap();
-                (c.inputs_with(x, OSM, &b[..b.len() / 2]), "")
+                (c.inputs_with(x, OSM, &b[..b.len() / 2]), exec())
             },
             code: 2,
             says: &[OSM, "malformed OSM XML", "downloaded completely"],
         },
         Row {
             name: "garbage OSM XML",
-            setup: |x, c| (c.inputs_with(x, OSM, b"<osm><node id='1' lat='x' lon='y'/></osm>"), ""),
+            setup: |x, c| (c.inputs_with(x, OSM, b"<osm><node id='1' lat='x' lon='y'/></osm>"), exec()),
             code: 2,
             says: &[OSM],
         },
@@ -198,14 +204,14 @@ fn rows() -> Vec<Row> {
             name: "truncated OSM PBF",
             setup: |x, c| {
                 let b = osm_pbf(x);
-                (c.osm_config(x, "demo.osm.pbf", &b[..b.len() * 2 / 3]), "")
+                (c.osm_config(x, "demo.osm.pbf", &b[..b.len() * 2 / 3]), exec())
             },
             code: 2,
             says: &["demo.osm.pbf"],
         },
         Row {
             name: "garbage OSM PBF",
-            setup: |x, c| (c.osm_config(x, "demo.osm.pbf", &[0, 0, 0, 13, 0xff, 0xfe, 1, 2, 3, 4, 5, 6, 7, 8]), ""),
+            setup: |x, c| (c.osm_config(x, "demo.osm.pbf", &[0, 0, 0, 13, 0xff, 0xfe, 1, 2, 3, 4, 5, 6, 7, 8]), exec()),
             code: 2,
             says: &["demo.osm.pbf"],
         },
@@ -216,7 +222,7 @@ fn rows() -> Vec<Row> {
                     let i = b.len() / 2;
                     b[i] ^= 0x5a
                 });
-                (demo_config(x), "")
+                (demo_config(x), exec())
             },
             code: 0,
             says: &["cache blob", "recomputing"],
@@ -225,7 +231,7 @@ fn rows() -> Vec<Row> {
             name: "a truncated cache blob",
             setup: |x, c| {
                 c.damaged_cache(x, "segment", |b| b.truncate(b.len() / 3));
-                (demo_config(x), "")
+                (demo_config(x), exec())
             },
             code: 0,
             says: &["cache blob", "recomputing"],
@@ -234,7 +240,7 @@ fn rows() -> Vec<Row> {
             name: "a padded cache blob",
             setup: |x, c| {
                 c.damaged_cache(x, "design", |b| b.extend_from_slice(&[0; 17]));
-                (demo_config(x), "")
+                (demo_config(x), exec())
             },
             code: 0,
             says: &["cache blob", "recomputing"],
@@ -243,7 +249,7 @@ fn rows() -> Vec<Row> {
             name: "an empty cache blob",
             setup: |x, c| {
                 c.damaged_cache(x, "triangulate", Vec::clear);
-                (demo_config(x), "")
+                (demo_config(x), exec())
             },
             code: 0,
             says: &["cache blob", "recomputing"],
@@ -252,16 +258,38 @@ fn rows() -> Vec<Row> {
             name: "a cache folder that is a file",
             setup: |x, c| {
                 std::fs::write(&c.cache, b"x").unwrap();
-                (demo_config(x), "")
+                (demo_config(x), exec())
             },
             code: 1,
             says: &["cannot create the cache directory", "--no-cache"],
         },
         Row {
+            // Root ignores permissions: it builds as nobody then.
+            name: "a read-only cache",
+            setup: |x, c| {
+                std::fs::create_dir_all(c.cache.join("v1")).unwrap();
+                for d in [&c.dir, &x.inputs.parent().unwrap().to_path_buf()] {
+                    std::fs::set_permissions(d, std::fs::Permissions::from_mode(0o777)).unwrap();
+                }
+                for d in [c.cache.join("v1"), c.cache.clone()] {
+                    std::fs::set_permissions(d, std::fs::Permissions::from_mode(0o555)).unwrap();
+                }
+                if Command::new("id").arg("-u").output().unwrap().stdout != b"0\n" {
+                    return (demo_config(x), exec());
+                }
+                // A copy of the binary, where nobody can run it.
+                let bin = c.dir.join("landscaper");
+                std::fs::copy(env!("CARGO_BIN_EXE_landscaper"), &bin).unwrap();
+                (demo_config(x), format!("exec setpriv --reuid=65534 --regid=65534 --clear-groups {bin:?}"))
+            },
+            code: 0,
+            says: &["could not store the output", "Permission denied", "without the cache"],
+        },
+        Row {
             name: "an output folder that is a file",
             setup: |x, c| {
                 std::fs::write(&c.out, b"x").unwrap();
-                (demo_config(x), "")
+                (demo_config(x), exec())
             },
             code: 2,
             says: &["is a file, not a folder", "choose another --out"],
@@ -271,7 +299,7 @@ fn rows() -> Vec<Row> {
             name: "an output folder that runs out of room",
             setup: |x, c| {
                 copy_dir(&x.cache, &c.cache);
-                (demo_config(x), "trap '' XFSZ; ulimit -f 400;")
+                (demo_config(x), format!("trap '' XFSZ; ulimit -f 400; {}", exec()))
             },
             code: 1,
             says: &["cannot write", "File too large", "free some space"],
@@ -284,7 +312,7 @@ fn rows() -> Vec<Row> {
                 // No process has pid 999999999 (above Linux's pid_max): the writer is gone.
                 std::fs::write(c.out.join("sessions/.tmp-999999999-abc"), b"half a file").unwrap();
                 std::fs::write(c.cache.join("v1/pack/.tmp-999999999-0123456789ab-0"), b"half a blob").unwrap();
-                (demo_config(x), "")
+                (demo_config(x), exec())
             },
             code: 0,
             says: &[],
@@ -302,7 +330,7 @@ fn every_fault_gives_its_code_and_message_and_leaves_nothing_behind() {
     landscaper::demo::write_inputs(&inputs).unwrap();
     let clean =
         Case { dir: dir.path().join("clean"), out: dir.path().join("clean/out"), cache: dir.path().join("cache") };
-    let o = clean.build(&inputs.join("demo.json"), "");
+    let o = clean.build(&inputs.join("demo.json"), &exec());
     assert!(o.status.success(), "{}", stderr(&o));
     let ctx = Ctx { want: files(&clean.out), inputs, cache: clean.cache };
     let mut failures = Vec::new();
@@ -311,7 +339,13 @@ fn every_fault_gives_its_code_and_message_and_leaves_nothing_behind() {
         std::fs::create_dir_all(&d).unwrap();
         let case = Case { out: d.join("out"), cache: d.join("cache"), dir: d };
         let (config, prefix) = (row.setup)(&ctx, &case);
-        let o = case.build(&config, prefix);
+        let o = case.build(&config, &prefix);
+        if case.cache.is_dir() {
+            // (a read-only cache becomes removable again)
+            for d in [case.cache.clone(), case.cache.join("v1")].iter().filter(|d| d.is_dir()) {
+                std::fs::set_permissions(d, std::fs::Permissions::from_mode(0o755)).unwrap();
+            }
+        }
         let err = stderr(&o);
         let mut fail = |what: String| failures.push(format!("{}: {what}\n{err}", row.name));
         if o.status.code() != Some(row.code) {
@@ -340,7 +374,7 @@ fn every_fault_gives_its_code_and_message_and_leaves_nothing_behind() {
                     std::fs::remove_file(p).unwrap();
                 }
             }
-            let o = case.build(&demo_config(&ctx), "");
+            let o = case.build(&demo_config(&ctx), &exec());
             if !o.status.success() {
                 failures.push(format!("{}: the next build failed: {}", row.name, stderr(&o)));
                 continue;
