@@ -22,7 +22,7 @@
 use std::fmt;
 
 mod epsg;
-pub use epsg::{epsg_proj, EpsgProj};
+pub use epsg::{epsg_by_name, epsg_proj, EpsgProj};
 
 use serde::{Deserialize, Serialize};
 

@@ -70,6 +70,8 @@ pub struct IngestParams {
     /// Isolated DEM spikes and pits further than this (m) from their
     /// neighbours are clamped; 0: none are.
     pub dem_outlier_m: f64,
+    /// The CRS of DEM files that name none (`inputs.dem_crs`).
+    pub dem_crs: Option<String>,
 }
 
 impl IngestParams {
@@ -101,6 +103,7 @@ impl IngestParams {
             dem_files: cfg.inputs.dem.len(),
             classes,
             dem_outlier_m: cfg.inputs.dem_outlier_m,
+            dem_crs: cfg.inputs.dem_crs.clone(),
         }
     }
 
@@ -213,11 +216,15 @@ pub fn summary(i: &Ingested) -> serde_json::Value {
 /// Runs ingest.
 pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, IngestError> {
     progress.phase("reading DEM", p.dem.len() as u64);
+    let dem_crs = match &p.dem_crs {
+        Some(s) => Some(Crs::parse(s).map_err(|e| IngestError::Region(format!("config `inputs.dem_crs`: {e}")))?),
+        None => None,
+    };
     let rasters: Vec<Raster> = p
         .dem
         .par_iter()
         .map(|f| {
-            let r = dem::read_dem(f).and_then(|r| dem::check_range(&r).map(|_| r));
+            let r = dem::read_dem_with(f, dem_crs).and_then(|r| dem::check_range(&r).map(|_| r));
             progress.inc(1);
             r
         })

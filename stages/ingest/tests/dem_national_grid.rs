@@ -6,13 +6,15 @@
 //! pixel). Both warps are compared with each other because gdalwarp's
 //! resampling itself moves either of them about 0.5 mm against the
 //! unwarped DEM (measured: 0.48 mm RMS, 0.42 mm east for Lambert-93,
-//! 0.63 mm for UTM 31N).
+//! 0.63 mm for UTM 31N). The Lambert-93 file as an ESRI ASCII grid with
+//! its `.prj` (`gdal_translate -of AAIGrid`) reads as the GeoTIFF does.
 
 mod common_data;
 
 use std::process::Command;
 
 use common_data::data_file;
+use landscaper_ingest::dem::read_dem;
 use landscaper_ingest::{run, IngestParams};
 use landscaper_model::{Config, NoProgress};
 
@@ -36,6 +38,20 @@ fn the_andorra_dem_in_lambert_93_gives_the_terrain_of_utm() {
         out
     };
     let (lambert, utm) = (warp("EPSG:2154"), warp("EPSG:32631"));
+
+    // As RGE ALTI ships it: an ESRI ASCII grid with a .prj, read as the GeoTIFF.
+    let asc = dir.path().join("andorra_2154.asc");
+    let o = Command::new("gdal_translate").args(["-q", "-of", "AAIGrid"]).arg(&lambert).arg(&asc).output().unwrap();
+    assert!(o.status.success(), "gdal_translate: {}", String::from_utf8_lossy(&o.stderr));
+    let (t, g) = (read_dem(&lambert).unwrap(), read_dem(&asc).unwrap());
+    assert_eq!((g.width, g.height, g.crs), (t.width, t.height, t.crs));
+    let (a, b) = (g.transform, t.transform);
+    for (p, q) in [(a.origin_x, b.origin_x), (a.origin_y, b.origin_y), (a.dx, b.dx), (a.dy, b.dy)] {
+        assert!((p - q).abs() < 1e-6, "{a:?} vs {b:?}");
+    }
+    for (x, y) in g.data.iter().zip(&t.data) {
+        assert!((x - y).abs() <= 1e-3 * x.abs().max(1.0) || (x.is_nan() && y.is_nan()), "{x} vs {y}");
+    }
 
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let cfg = Config::load(&root.join("configs/andorra.json")).unwrap();

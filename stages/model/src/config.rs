@@ -182,7 +182,8 @@ impl Default for Bed {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Inputs {
-    /// One or several DEM files (GeoTIFF; more formats with the `gdal` feature); several are mosaicked.
+    /// One or several DEM files (GeoTIFF, SRTM `.hgt`, ESRI ASCII `.asc`; more formats with the `gdal`
+    /// feature); several are mosaicked.
     pub dem: Vec<PathBuf>,
     /// OpenStreetMap files (`.osm.pbf` or `.osm` XML).
     #[serde(default)]
@@ -194,6 +195,10 @@ pub struct Inputs {
     #[serde(default = "d_dem_outlier")]
     #[schemars(range(min = 0.0))]
     pub dem_outlier_m: f64,
+    /// The CRS of DEM files that name none (an ESRI ASCII grid without a
+    /// `.prj`), e.g. `"EPSG:2154"`.
+    #[serde(default)]
+    pub dem_crs: Option<String>,
 }
 
 fn d_dem_outlier() -> f64 {

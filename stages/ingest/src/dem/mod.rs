@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 
 use crate::proj::Crs;
 
+mod ascii;
 #[cfg(feature = "gdal")]
 mod gdal_reader;
 mod geotiff;
@@ -308,10 +309,17 @@ pub enum DemError {
 ///
 /// Nodata samples become `f32::NAN`.
 pub fn read_dem(path: &Path) -> Result<Raster, DemError> {
+    read_dem_with(path, None)
+}
+
+/// [`read_dem`], with the CRS of a file that names none (an ASCII grid
+/// without a `.prj`): the config's `inputs.dem_crs`.
+pub fn read_dem_with(path: &Path, default_crs: Option<Crs>) -> Result<Raster, DemError> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
     match ext.as_str() {
         "tif" | "tiff" | "gtiff" => geotiff::read_geotiff(path),
         "hgt" => hgt::read_hgt(path),
+        "asc" => ascii::read_ascii(path, default_crs),
         _ => read_other(path, ext),
     }
 }
