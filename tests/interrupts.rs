@@ -6,52 +6,12 @@
 
 mod common;
 
-use std::collections::BTreeMap;
+use common::{files, temporaries};
+
 use std::os::unix::fs::PermissionsExt;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Duration;
-
-/// Every file under `dir` by relative path; `report.json` without its
-/// per-stage cache records (hit or miss, seconds), which differ by design.
-fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap().map(|e| e.unwrap()) {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-                continue;
-            }
-            let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
-            let mut bytes = std::fs::read(&p).unwrap();
-            if rel == "report.json" {
-                let mut v: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
-                v.as_object_mut().unwrap().remove("stages");
-                bytes = serde_json::to_vec(&v).unwrap();
-            }
-            out.insert(rel, bytes);
-        }
-    }
-    out
-}
-
-fn temporaries(dir: &Path) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        let Ok(rd) = std::fs::read_dir(&d) else { continue };
-        for e in rd.map(|e| e.unwrap()) {
-            if e.path().is_dir() {
-                stack.push(e.path());
-            } else if e.file_name().to_string_lossy().starts_with(".tmp") {
-                out.push(e.path().display().to_string());
-            }
-        }
-    }
-    out
-}
 
 /// Starts the demo build into `out` with cache `cache`, sends `signal` after
 /// `after`, and returns the exit code (`None` if killed by the signal).
