@@ -294,8 +294,14 @@ fn other_errors() {
     std::fs::write(&p, b"this is not a tiff file at all").unwrap();
     assert!(matches!(read_dem(&p).unwrap_err(), DemError::NotTiff { .. }));
 
+    // An ASCII grid with half a header.
     let p = dir.path().join("dem.asc");
     std::fs::write(&p, b"ncols 2\n").unwrap();
+    let e = read_dem(&p).unwrap_err();
+    assert!(matches!(e, DemError::Corrupt { .. }) && e.to_string().contains("no `nrows`"), "{e:?}");
+
+    let p = dir.path().join("dem.xyz");
+    std::fs::write(&p, b"1 2 3\n").unwrap();
     #[cfg(not(feature = "gdal"))]
     {
         let e = read_dem(&p).unwrap_err();
