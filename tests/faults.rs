@@ -88,11 +88,10 @@ impl Case {
     }
 }
 
-/// One row: how to set the case up (returning the config to build), the
-/// exit code and what stderr must say.
+/// One row: how to set the case up, the exit code and what stderr must say.
 struct Row {
     name: &'static str,
-    setup: fn(&Ctx, &Case) -> (PathBuf, String),
+    setup: Setup,
     code: i32,
     says: &'static [&'static str],
 }
@@ -119,112 +118,75 @@ fn osm_pbf(ctx: &Ctx) -> Vec<u8> {
 const DEM: &str = "demo_dem.tif";
 const OSM: &str = "demo.osm";
 
+/// How a row sets its case up.
+enum Setup {
+    /// The demo's input `file` replaced by what the function makes of it.
+    Input(&'static str, fn(Vec<u8>) -> Vec<u8>),
+    /// The demo's OSM data as PBF (osmium), then damaged by the function.
+    Pbf(fn(Vec<u8>) -> Vec<u8>),
+    /// The filled cache, with the blob of a stage damaged.
+    Blob(&'static str, fn(&mut Vec<u8>)),
+    /// Anything else: the config to build and the command prefix.
+    Other(fn(&Ctx, &Case) -> (PathBuf, String)),
+}
+
+impl Setup {
+    fn apply(&self, x: &Ctx, c: &Case) -> (PathBuf, String) {
+        match self {
+            Setup::Input(file, f) => (c.inputs_with(x, file, &f(std::fs::read(x.inputs.join(file)).unwrap())), exec()),
+            Setup::Pbf(f) => (c.osm_config(x, "demo.osm.pbf", &f(osm_pbf(x))), exec()),
+            Setup::Blob(stage, damage) => {
+                c.damaged_cache(x, stage, *damage);
+                (demo_config(x), exec())
+            }
+            Setup::Other(f) => f(x, c),
+        }
+    }
+}
+
+fn half(mut b: Vec<u8>) -> Vec<u8> {
+    b.truncate(b.len() / 2);
+    b
+}
+
 fn rows() -> Vec<Row> {
+    use Setup::{Blob, Input, Other, Pbf};
+    let row = |name, setup, code, says| Row { name, setup, code, says };
+    let recomputed: &'static [&'static str] = &["cache blob", "recomputing"];
     vec![
-        Row { name: "empty DEM", setup: |x, c| (c.inputs_with(x, DEM, b""), exec()), code: 2, says: &[DEM, "empty"] },
-        Row {
-            name: "truncated DEM",
-            setup: |x, c| {
-                let b = std::fs::read(x.inputs.join(DEM)).unwrap();
-                (c.inputs_with(x, DEM, &b[..b.len() / 2]), exec())
-            },
-            code: 2,
-            says: &[DEM],
-        },
-        Row {
-            name: "garbage DEM",
-            setup: |x, c| (c.inputs_with(x, DEM, b"this is not a GeoTIFF at all, only text"), exec()),
-            code: 2,
-            says: &[DEM],
-        },
-        Row {
-            name: "empty OSM XML",
-            setup: |x, c| (c.inputs_with(x, OSM, b""), exec()),
-            code: 2,
-            says: &[OSM, "empty"],
-        },
-        Row {
-            name: "truncated OSM XML",
-            setup: |x, c| {
-                let b = std::fs::read(x.inputs.join(OSM)).unwrap();
-                (c.inputs_with(x, OSM, &b[..b.len() / 2]), exec())
-            },
-            code: 2,
-            says: &[OSM, "malformed OSM XML", "downloaded completely"],
-        },
-        Row {
-            name: "garbage OSM XML",
-            setup: |x, c| (c.inputs_with(x, OSM, b"<osm><node id='1' lat='x' lon='y'/></osm>"), exec()),
-            code: 2,
-            says: &[OSM],
-        },
-        Row {
-            name: "truncated OSM PBF",
-            setup: |x, c| {
-                let b = osm_pbf(x);
-                (c.osm_config(x, "demo.osm.pbf", &b[..b.len() * 2 / 3]), exec())
-            },
-            code: 2,
-            says: &["demo.osm.pbf"],
-        },
-        Row {
-            name: "garbage OSM PBF",
-            setup: |x, c| (c.osm_config(x, "demo.osm.pbf", &[0, 0, 0, 13, 0xff, 0xfe, 1, 2, 3, 4, 5, 6, 7, 8]), exec()),
-            code: 2,
-            says: &["demo.osm.pbf"],
-        },
-        Row {
-            name: "a flipped byte in a cache blob",
-            setup: |x, c| {
-                c.damaged_cache(x, "pack", |b| {
-                    let i = b.len() / 2;
-                    b[i] ^= 0x5a
-                });
-                (demo_config(x), exec())
-            },
-            code: 0,
-            says: &["cache blob", "recomputing"],
-        },
-        Row {
-            name: "a truncated cache blob",
-            setup: |x, c| {
-                c.damaged_cache(x, "segment", |b| b.truncate(b.len() / 3));
-                (demo_config(x), exec())
-            },
-            code: 0,
-            says: &["cache blob", "recomputing"],
-        },
-        Row {
-            name: "a padded cache blob",
-            setup: |x, c| {
-                c.damaged_cache(x, "design", |b| b.extend_from_slice(&[0; 17]));
-                (demo_config(x), exec())
-            },
-            code: 0,
-            says: &["cache blob", "recomputing"],
-        },
-        Row {
-            name: "an empty cache blob",
-            setup: |x, c| {
-                c.damaged_cache(x, "triangulate", Vec::clear);
-                (demo_config(x), exec())
-            },
-            code: 0,
-            says: &["cache blob", "recomputing"],
-        },
+        row("empty DEM", Input(DEM, |_| Vec::new()), 2, &[DEM, "empty"]),
+        row("truncated DEM", Input(DEM, half), 2, &[DEM]),
+        row("garbage DEM", Input(DEM, |_| b"this is not a GeoTIFF at all, only text".to_vec()), 2, &[DEM]),
+        row("empty OSM XML", Input(OSM, |_| Vec::new()), 2, &[OSM, "empty"]),
+        row("truncated OSM XML", Input(OSM, half), 2, &[OSM, "malformed OSM XML", "downloaded completely"]),
+        row("garbage OSM XML", Input(OSM, |_| b"<osm><node id='1' lat='x' lon='y'/></osm>".to_vec()), 2, &[OSM]),
+        row("truncated OSM PBF", Pbf(half), 2, &["demo.osm.pbf"]),
+        row("garbage OSM PBF", Pbf(|_| vec![0, 0, 0, 13, 0xff, 0xfe, 1, 2, 3, 4, 5, 6, 7, 8]), 2, &["demo.osm.pbf"]),
+        row(
+            "a flipped byte in a cache blob",
+            Blob("pack", |b| {
+                let i = b.len() / 2;
+                b[i] ^= 0x5a
+            }),
+            0,
+            recomputed,
+        ),
+        row("a truncated cache blob", Blob("segment", |b| b.truncate(b.len() / 3)), 0, recomputed),
+        row("a padded cache blob", Blob("design", |b| b.extend_from_slice(&[0; 17])), 0, recomputed),
+        row("an empty cache blob", Blob("triangulate", Vec::clear), 0, recomputed),
         Row {
             name: "a cache folder that is a file",
-            setup: |x, c| {
+            setup: Other(|x, c| {
                 std::fs::write(&c.cache, b"x").unwrap();
                 (demo_config(x), exec())
-            },
+            }),
             code: 1,
             says: &["cannot create the cache directory", "--no-cache"],
         },
         Row {
             // Root ignores permissions: it builds as nobody then.
             name: "a read-only cache",
-            setup: |x, c| {
+            setup: Other(|x, c| {
                 std::fs::create_dir_all(c.cache.join("v1")).unwrap();
                 for d in [&c.dir, &x.inputs.parent().unwrap().to_path_buf()] {
                     std::fs::set_permissions(d, std::fs::Permissions::from_mode(0o777)).unwrap();
@@ -239,39 +201,39 @@ fn rows() -> Vec<Row> {
                 let bin = c.dir.join("landscaper");
                 std::fs::copy(env!("CARGO_BIN_EXE_landscaper"), &bin).unwrap();
                 (demo_config(x), format!("exec setpriv --reuid=65534 --regid=65534 --clear-groups {bin:?}"))
-            },
+            }),
             code: 0,
             says: &["could not store the output", "Permission denied", "without the cache"],
         },
         Row {
             name: "an output folder that is a file",
-            setup: |x, c| {
+            setup: Other(|x, c| {
                 std::fs::write(&c.out, b"x").unwrap();
                 (demo_config(x), exec())
-            },
+            }),
             code: 2,
             says: &["is a file, not a folder", "choose another --out"],
         },
         Row {
             // A file size limit stands in for a full disk: writes fail part way.
             name: "an output folder that runs out of room",
-            setup: |x, c| {
+            setup: Other(|x, c| {
                 copy_dir(&x.cache, &c.cache);
                 (demo_config(x), format!("trap '' XFSZ; ulimit -f 400; {}", exec()))
-            },
+            }),
             code: 1,
             says: &["cannot write", "File too large", "free some space"],
         },
         Row {
             name: "temporary files of a killed build",
-            setup: |x, c| {
+            setup: Other(|x, c| {
                 copy_dir(&x.cache, &c.cache);
                 std::fs::create_dir_all(c.out.join("sessions")).unwrap();
                 // No process has pid 999999999 (above Linux's pid_max): the writer is gone.
                 std::fs::write(c.out.join("sessions/.tmp-999999999-abc"), b"half a file").unwrap();
                 std::fs::write(c.cache.join("v1/pack/.tmp-999999999-0123456789ab-0"), b"half a blob").unwrap();
                 (demo_config(x), exec())
-            },
+            }),
             code: 0,
             says: &[],
         },
@@ -296,7 +258,7 @@ fn every_fault_gives_its_code_and_message_and_leaves_nothing_behind() {
         let d = dir.path().join(format!("case{i}"));
         std::fs::create_dir_all(&d).unwrap();
         let case = Case { out: d.join("out"), cache: d.join("cache"), dir: d };
-        let (config, prefix) = (row.setup)(&ctx, &case);
+        let (config, prefix) = row.setup.apply(&ctx, &case);
         let o = case.build(&config, &prefix);
         if case.cache.is_dir() {
             // (a read-only cache becomes removable again)

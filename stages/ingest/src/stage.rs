@@ -213,8 +213,9 @@ pub fn summary(i: &Ingested) -> serde_json::Value {
     serde_json::to_value(&i.summary).unwrap_or_default()
 }
 
-/// Runs ingest.
-pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, IngestError> {
+/// Reads every DEM file (in parallel, each checked against the Earth's
+/// range) and mosaics them into one raster.
+fn read_rasters(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Raster, IngestError> {
     progress.phase("reading DEM", p.dem.len() as u64);
     let dem_crs = match &p.dem_crs {
         Some(s) => Some(Crs::parse(s).map_err(|e| IngestError::Region(format!("config `inputs.dem_crs`: {e}")))?),
@@ -229,7 +230,12 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
             r
         })
         .collect::<Result<_, _>>()?;
-    let mut raster = if rasters.len() == 1 { rasters.into_iter().next().unwrap() } else { dem::mosaic(rasters)? };
+    Ok(if rasters.len() == 1 { rasters.into_iter().next().expect("one") } else { dem::mosaic(rasters)? })
+}
+
+/// Runs ingest.
+pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, IngestError> {
+    let mut raster = read_rasters(p, progress)?;
     let dem_size = [raster.width, raster.height];
     let names = p.dem.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", ");
     if raster.nodata_count() == raster.data.len() {
