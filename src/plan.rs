@@ -55,61 +55,84 @@ struct Part {
     estimate: PieceEstimate,
 }
 
+/// The plain grid at the region's corner: its box, the cell side, the cells.
+struct Cells {
+    rb: Rect<f64>,
+    cell: f64,
+    cells: Vec<Rect<f64>>,
+}
+
 /// Estimates the model `cfg` makes of `ing`.
 pub fn plan(cfg: &Config, ing: &Ingested) -> Plan {
     let params = pack_params(cfg);
-    let cell = landscaper_segment::cell_mm(&segment_params(cfg)).unwrap_or(190.0);
     let t = &ing.terrain;
+    // (a config that loaded has a usable bed and a region)
+    let (Ok(cell), Some(rb)) = (landscaper_segment::cell_mm(&segment_params(cfg)), t.region.bounding_rect()) else {
+        return Plan::default();
+    };
+    let g = Cells { rb, cell, cells: grid(rb, cell) };
     let region = MultiPolygon(vec![t.region.clone()]);
-    let Some(rb) = t.region.bounding_rect() else { return Plan::default() };
-    let cells = grid(rb, cell);
-    let mut parts: Vec<Part> = cells
+    let mut parts: Vec<Part> = g
+        .cells
         .par_iter()
         .filter_map(|c| {
             let piece = region.intersection(&MultiPolygon(vec![c.to_polygon()]));
             (piece.unsigned_area() > 1.0).then(|| base_part(&piece, &t.heights, &params))
         })
         .collect();
-    let fits = |b: [f64; 2]| {
-        let ([lo, hi], [w, d]) = (sorted(b), sorted(printable(&params)));
-        lo <= w && hi <= d
-    };
     for (class, area) in layers(cfg, ing) {
         let fc = cfg.features.iter().find(|f| f.name == class).expect("a layer is a class");
-        let (material, thickness) = (fc.material(), fc.layer_thickness_mm);
-        let s = &cfg.segmentation;
-        let parts_before = parts.len();
-        let mut small: Vec<Vec<Polygon<f64>>> = vec![Vec::new(); cells.len()];
-        for c in area.0.into_iter().filter(|c| c.unsigned_area() >= s.min_printable_area_mm2) {
-            let mp = MultiPolygon(vec![c]);
-            if mp.unsigned_area() < s.min_piece_area_mm2 {
-                let home = mp.centroid().map(|p| cell_of(rb, cell, p)).unwrap_or(0).min(cells.len() - 1);
-                small[home].extend(mp.0);
-            } else if fits(size(&mp)) {
-                parts.push(layer_part(&mp, material, thickness, &t.heights, &params));
-            } else {
-                // Cut into one piece per cell it covers (the parts of a cell merge).
-                let cut: Vec<Part> = cells
-                    .par_iter()
-                    .map(|r| mp.intersection(&MultiPolygon(vec![r.to_polygon()])))
-                    .filter(|q| q.unsigned_area() >= s.min_piece_area_mm2)
-                    .map(|q| layer_part(&q, material, thickness, &t.heights, &params))
-                    .collect();
-                parts.extend(cut);
-            }
-        }
-        // The small parts of a cell are one piece together, or join a
-        // neighbour when they are too small even together.
-        let total: f64 = small.iter().flatten().map(|q| q.unsigned_area()).sum();
-        for group in small.into_iter().filter(|g| !g.is_empty()) {
-            let mp = MultiPolygon(group);
-            let alone = parts.len() == parts_before && total < s.min_piece_area_mm2;
-            if mp.unsigned_area() >= s.min_piece_area_mm2 || alone {
-                parts.push(layer_part(&mp, material, thickness, &t.heights, &params));
-            }
-        }
+        parts.extend(layer_pieces(cfg, fc, area, &g, &t.heights, &params));
     }
     sessions(parts, &params)
+}
+
+/// The pieces of one layer: each part that fits the bed whole, larger ones
+/// one per cell they cover (the parts of a cell merge), and the small parts
+/// of a cell together, or joined to a neighbour when they are too small even
+/// together.
+fn layer_pieces(
+    cfg: &Config,
+    fc: &landscaper_model::FeatureClass,
+    area: MultiPolygon<f64>,
+    g: &Cells,
+    h: &HeightGrid,
+    params: &PackParams,
+) -> Vec<Part> {
+    let (material, thickness) = (fc.material(), fc.layer_thickness_mm);
+    let s = &cfg.segmentation;
+    let part = |mp: &MultiPolygon<f64>| layer_part(mp, material, thickness, h, params);
+    let [w, d] = sorted(printable(params));
+    let fits = |b: [f64; 2]| sorted(b)[0] <= w && sorted(b)[1] <= d;
+    let mut parts = Vec::new();
+    let mut small: Vec<Vec<Polygon<f64>>> = vec![Vec::new(); g.cells.len()];
+    for c in area.0.into_iter().filter(|c| c.unsigned_area() >= s.min_printable_area_mm2) {
+        let mp = MultiPolygon(vec![c]);
+        if mp.unsigned_area() < s.min_piece_area_mm2 {
+            let home = mp.centroid().map(|p| cell_of(g.rb, g.cell, p)).unwrap_or(0).min(g.cells.len() - 1);
+            small[home].extend(mp.0);
+        } else if fits(size(&mp)) {
+            parts.push(part(&mp));
+        } else {
+            let cut: Vec<Part> = g
+                .cells
+                .par_iter()
+                .map(|r| mp.intersection(&MultiPolygon(vec![r.to_polygon()])))
+                .filter(|q| q.unsigned_area() >= s.min_piece_area_mm2)
+                .map(|q| part(&q))
+                .collect();
+            parts.extend(cut);
+        }
+    }
+    let total: f64 = small.iter().flatten().map(|q| q.unsigned_area()).sum();
+    for group in small.into_iter().filter(|g| !g.is_empty()).map(MultiPolygon) {
+        // (a layer of only tiny parts is one piece: the first group, the rest joining it)
+        let alone = parts.is_empty() && total < s.min_piece_area_mm2;
+        if group.unsigned_area() >= s.min_piece_area_mm2 || alone {
+            parts.push(part(&group));
+        }
+    }
+    parts
 }
 
 fn sorted([a, b]: [f64; 2]) -> [f64; 2] {
