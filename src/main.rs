@@ -269,7 +269,8 @@ fn check_lines(s: &serde_json::Value) -> String {
     let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
     let mut out = String::new();
     if let Some([w, d]) = s["model_size_mm"].as_array().map(|a| [f(&a[0]), f(&a[1])]) {
-        out += &format!("model: {w:.0} × {d:.0} mm, up to {:.0} mm tall\n", f(&s["max_z_mm"]));
+        out +=
+            &format!("model: {w:.0} × {d:.0} mm at 1:{:.0}, up to {:.0} mm tall\n", f(&s["scale"]), f(&s["max_z_mm"]));
     }
     if let (Some(r), Some(b)) = (s["region_lon_lat"].as_array(), s["dem_bounds"].as_array()) {
         let (r, b): (Vec<f64>, Vec<f64>) = (r.iter().map(f).collect(), b.iter().map(f).collect());
@@ -289,12 +290,13 @@ fn check_lines(s: &serde_json::Value) -> String {
     if let Some(e) = s["elevation_m"].as_array() {
         let grid = &s["grid"];
         out += &format!(
-            "terrain: {:.0}–{:.0} m, {} × {} samples {:.1} m apart, in {}\n",
+            "terrain: {:.0}–{:.0} m, {} × {} samples {:.1} m apart{}, in {}\n",
             f(&e[0]),
             f(&e[1]),
             grid[0],
             grid[1],
             f(&s["spacing_m"]),
+            averaged(f(&s["dem_spacing_m"]), f(&s["spacing_m"])),
             s["crs"].as_str().unwrap_or("?")
         );
     }
@@ -325,5 +327,15 @@ fn human(bytes: u64) -> String {
         b if b >= 1 << 20 => format!("{:.1} MiB", b as f64 / (1u64 << 20) as f64),
         b if b >= 1 << 10 => format!("{:.1} KiB", b as f64 / 1024.0),
         b => format!("{b} B"),
+    }
+}
+
+/// " (the DEM's 1.0 m averaged)" where the grid is coarser than the DEM by
+/// `inputs.dem_resolution_mm`.
+fn averaged(dem_m: f64, grid_m: f64) -> String {
+    if dem_m > 0.0 && grid_m >= 2.0 * dem_m * (1.0 - 1e-9) {
+        format!(" (the DEM's {dem_m:.1} m averaged)")
+    } else {
+        String::new()
     }
 }

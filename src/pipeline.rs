@@ -3,7 +3,7 @@
 //!
 //! | stage  | reads from the config                                  | inputs |
 //! |--------|--------------------------------------------------------|--------|
-//! | ingest | region, crs, scale, vertical exaggeration, base, class selection, path widths, minimum printed widths and clearances (`fit_offset_mm`: paths are widened to the width plus the clearance), `inputs.dem_outlier_m`, `inputs.dem_crs` (the CRS of DEM files that name none) | DEM and OSM file contents |
+//! | ingest | region, crs, scale, vertical exaggeration, base, class selection, path widths, minimum printed widths and clearances (`fit_offset_mm`: paths are widened to the width plus the clearance), `inputs.dem_outlier_m`, `inputs.dem_crs` (the CRS of DEM files that name none), `inputs.dem_resolution_mm` | DEM and OSM file contents |
 //! | triangulate | `triangulation` (max error, max edge) | ingest |
 //! | mark | `priorities` (as class indices), `min_overlap_mm2` | ingest, triangulate |
 //! | segment | `printer.bed`, `printer.margin_mm`, `segmentation`, per class the minimum printed width plus the clearance | ingest, triangulate, mark |

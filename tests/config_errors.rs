@@ -169,6 +169,22 @@ fn a_region_polygon_that_crosses_itself() {
     fails_with(&text, "build", &["region.polygon", "crosses"]);
 }
 
+/// A rectangle in the model CRS needs that CRS; the scale comes from
+/// `scale` or from `model_width_mm`, not both.
+#[test]
+fn a_rectangle_without_a_crs_and_two_scales() {
+    let rect = OK.replace(r#""bbox": [1.56, 42.50, 1.62, 42.55]"#, r#""rect": [370000, 6160000, 374000, 6163000]"#);
+    fails_with(&rect, "check", &["region.rect", "set `crs`"]);
+    let upside_down = rect
+        .replace("6160000, 374000, 6163000", "6163000, 374000, 6160000")
+        .replace("{ \"region\"", "{ \"crs\": \"EPSG:2154\", \"region\"");
+    fails_with(&upside_down, "check", &["region.rect", "min < max"]);
+    let both = OK.replace("\"inputs\"", "\"scale\": 25000, \"model_width_mm\": 200, \"inputs\"");
+    fails_with(&both, "check", &["model_width_mm", "not both"]);
+    let zero = OK.replace("\"inputs\"", "\"model_width_mm\": 0, \"inputs\"");
+    fails_with(&zero, "build", &["model_width_mm", "at least 1 mm"]);
+}
+
 #[test]
 fn a_tag_rule_with_a_space_in_its_key() {
     let text = OK.replace(

@@ -74,7 +74,13 @@ fn assert_min_width(cfg: &Config, layer: &str, pieces: &[&DesignedPiece]) {
     for piece in pieces {
         let thin = landscaper_model::width::thin_parts(&piece.footprint, class.min_printed_width_mm);
         let (t, a) = (thin.unsigned_area(), piece.footprint.unsigned_area());
-        assert!(t <= 0.01 * a, "{}: {t:.3} of {a:.3} mm² narrower than {} mm", piece.code, class.min_printed_width_mm);
+        assert!(
+            t <= 0.01 * a,
+            "{}: {t:.3} of {a:.3} mm² narrower than {} mm (pinch shrink {} mm)",
+            piece.code,
+            class.min_printed_width_mm,
+            piece.pinch_shrink_mm
+        );
     }
 }
 

@@ -234,7 +234,7 @@ fn printable_width(
     s.widened += building.is_some() as u64;
     let grew = building.is_some();
     let area = building.unwrap_or(area);
-    let (area, thin) = landscaper_model::width::widen_thin(&area, c.min_outline_mm);
+    let (area, thin) = landscaper_model::width::widen_thin(&area, c.min_outline_mm - c.clearance_mm, c.clearance_mm);
     s.thin_parts += thin.parts as u64;
     s.thin_mm2 += thin.area_mm2;
     if grew || thin.parts > 0 {

@@ -14,4 +14,6 @@ pub mod proj;
 mod stage;
 
 pub use geojson::{geojson, multipolygon as geojson_multipolygon};
-pub use stage::{run, summary, ClassSelect, ClassSummary, IngestError, IngestParams, IngestSummary, Ingested, VERSION};
+pub use stage::{
+    backends, run, summary, ClassSelect, ClassSummary, IngestError, IngestParams, IngestSummary, Ingested, VERSION,
+};

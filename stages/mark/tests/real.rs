@@ -83,11 +83,14 @@ fn check(config: &str) {
     // Every disagreement is a sliver (< 1e-5 mm²) along a boundary, mostly
     // where a clipped feature runs along the region outline a rounding error
     // away from it: its centroid lies on a boundary within rounding, so the
-    // point-in-polygon test cannot decide it. Require 99.9 % agreement, no
-    // disagreement on a larger triangle, and a negligible total area.
+    // point-in-polygon test cannot decide it. Require 99.5 % agreement, no
+    // disagreement on a larger triangle, and a negligible total area. (Ingest
+    // widening tapers until they print made more boundaries meet within
+    // rounding: 235 such slivers of 65,628 triangles in andorra, 1.2e-5 mm²
+    // together, where there had been fewer than 66.)
     assert_eq!(unexplained, 0, "{config}: disagreement on a triangle of ≥ 1e-5 mm²");
     for bad in [set_bad, vis_bad, small_bad] {
-        assert!(bad as f64 <= 0.001 * n as f64, "{config}: {bad} of {n} disagree");
+        assert!(bad as f64 <= 0.005 * n as f64, "{config}: {bad} of {n} disagree");
     }
     assert!(bad_area < 1e-3, "{config}: disagreeing area {bad_area}");
 }

@@ -40,6 +40,12 @@ pub struct Config {
     /// the model may be at most 10 m on a side.
     #[serde(default = "d_scale")]
     pub scale: f64,
+    /// The model's east–west extent in mm, instead of `scale`: the scale is
+    /// then the region's width in the model CRS over this (ingest reports
+    /// it; here it is estimated on a sphere).
+    #[serde(default)]
+    #[schemars(range(min = 1.0))]
+    pub model_width_mm: Option<f64>,
     /// Vertical exaggeration: heights are multiplied by this on top of the scale.
     #[serde(default = "d_one")]
     pub vertical_exaggeration: f64,
@@ -99,7 +105,8 @@ pub struct Config {
 pub const DEFAULT_PRIORITIES: [&str; 9] =
     ["water", "waterways", "railways", "roads", "paths", "buildings", "residential", "grass", "forest"];
 
-/// The region: a lon/lat bounding box or a polygon.
+/// The region: a lon/lat bounding box or polygon, or a rectangle in the
+/// model's CRS.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum Region {
@@ -107,12 +114,20 @@ pub enum Region {
     Bbox([f64; 4]),
     /// A closed ring of `[lon, lat]` points (WGS84); the last point may repeat the first.
     Polygon(Vec<[f64; 2]>),
+    /// `[x_min, y_min, x_max, y_max]` in metres in the model's `crs` (which
+    /// must be given): the model is exactly this rectangle at scale (a lon/lat
+    /// box comes out skewed by the meridians' convergence).
+    Rect([f64; 4]),
 }
 
 impl Region {
-    /// The region's outline as a ring of lon/lat points (not repeated at the end).
+    /// The region's outline as a ring of points (not repeated at the end):
+    /// lon/lat, or for a `rect` metres in the model's CRS.
     pub fn ring(&self) -> Vec<[f64; 2]> {
         match self {
+            Region::Rect([x0, y0, x1, y1]) => {
+                vec![[*x0, *y0], [*x1, *y0], [*x1, *y1], [*x0, *y1]]
+            }
             Region::Bbox([x0, y0, x1, y1]) => {
                 vec![[*x0, *y0], [*x1, *y0], [*x1, *y1], [*x0, *y1]]
             }
@@ -126,7 +141,17 @@ impl Region {
         }
     }
 
-    /// `[lon_min, lat_min, lon_max, lat_max]` of the region.
+    /// The region's extent east–west and north–south, metres: exact for a
+    /// `rect`, on a sphere for a lon/lat region (good to a fraction of a
+    /// per cent).
+    pub fn size_m(&self) -> [f64; 2] {
+        match self {
+            Region::Rect([x0, y0, x1, y1]) => [x1 - x0, y1 - y0],
+            _ => crate::limits::model_size_mm(self.bbox(), 1000.0),
+        }
+    }
+
+    /// `[min, min, max, max]` of the region's [`ring`](Region::ring).
     pub fn bbox(&self) -> [f64; 4] {
         let r = self.ring();
         let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
@@ -199,10 +224,21 @@ pub struct Inputs {
     /// `.prj`), e.g. `"EPSG:2154"`.
     #[serde(default)]
     pub dem_crs: Option<String>,
+    /// The finest grid the terrain is made from, in mm at model scale: a
+    /// DEM finer than that (a 1 m LiDAR tile at 1:10000, where 0.2 mm is
+    /// 2 m) is averaged down to it before it is resampled, so it is not
+    /// triangulated sample by sample; 0 keeps the DEM's own spacing.
+    #[serde(default = "d_dem_resolution")]
+    #[schemars(range(min = 0.0))]
+    pub dem_resolution_mm: f64,
 }
 
 fn d_dem_outlier() -> f64 {
     150.0
+}
+
+fn d_dem_resolution() -> f64 {
+    0.2
 }
 
 /// Triangulation parameters (paper section 4).
@@ -212,7 +248,8 @@ pub struct Triangulation {
     /// Largest allowed vertical distance between the surface and the DEM, in model mm.
     #[serde(default = "d_max_error")]
     pub max_error_mm: f64,
-    /// Longest allowed triangle edge, in model mm (at least 0.5). Default: 4 DEM cells.
+    /// Longest allowed triangle edge, in model mm (at least 0.5). Default: 4
+    /// cells of the height grid, at least 2 mm.
     #[serde(default)]
     #[schemars(range(min = 0.5))]
     pub max_edge_mm: Option<f64>,
@@ -562,7 +599,7 @@ impl Config {
     /// Parses and validates config text; `path` is only used in messages.
     pub fn parse(text: &str, path: &Path) -> Result<Config, ConfigError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        let cfg: Config = serde_path_to_error::deserialize(de).map_err(|e| {
+        let mut cfg: Config = serde_path_to_error::deserialize(de).map_err(|e| {
             let field = match e.path().to_string() {
                 p if p == "." => "(document)".to_string(),
                 p => p,
@@ -576,6 +613,21 @@ impl Config {
             };
             ConfigError::Parse { file: path.to_path_buf(), line: inner.line(), column: inner.column(), field, message }
         })?;
+        if let Some(w) = cfg.model_width_mm {
+            let bad = |message: String| ConfigError::Invalid {
+                file: path.to_path_buf(),
+                field: "model_width_mm".into(),
+                message,
+            };
+            let given = serde_json::from_str::<serde_json::Value>(text).ok().is_some_and(|v| v.get("scale").is_some());
+            if given {
+                return Err(bad("give `scale` or `model_width_mm`, not both".into()));
+            }
+            if !(w.is_finite() && w >= 1.0) {
+                return Err(bad(format!("must be a width of at least 1 mm, got {w}")));
+            }
+            cfg.scale = cfg.region.size_m()[0] * 1000.0 / w;
+        }
         cfg.validate(path)?;
         Ok(cfg)
     }
@@ -598,6 +650,43 @@ impl Config {
         self.name.as_deref().unwrap_or("model")
     }
 
+    /// The region's own checks, as (field, message).
+    fn check_region(&self) -> Result<(), (&'static str, String)> {
+        if let Region::Rect([x0, y0, x1, y1]) = self.region {
+            if self.crs.is_none() {
+                return Err((
+                    "region.rect",
+                    "is in metres of the model CRS: set `crs` too (e.g. \"EPSG:2154\")".into(),
+                ));
+            }
+            if !(x0 < x1 && y0 < y1) {
+                return Err(("region.rect", "must be [x_min, y_min, x_max, y_max] with min < max".into()));
+            }
+            return Ok(());
+        }
+        let ring = self.region.ring();
+        if ring.len() < 3 {
+            return Err(("region.polygon", "needs at least 3 distinct points".into()));
+        }
+        for [lon, lat] in &ring {
+            if !(-180.0..=180.0).contains(lon) || !(-84.0..=84.0).contains(lat) {
+                return Err((
+                    "region",
+                    format!("point ({lon}, {lat}) is outside lon -180..180, lat -84..84 (UTM range)"),
+                ));
+            }
+        }
+        if let Region::Polygon(_) = self.region {
+            check_simple(&ring).map_err(|m| ("region.polygon", m))?;
+        }
+        if let Region::Bbox([x0, y0, x1, y1]) = self.region {
+            if x0 >= x1 || y0 >= y1 {
+                return Err(("region.bbox", "must be [lon_min, lat_min, lon_max, lat_max] with min < max".into()));
+            }
+        }
+        Ok(())
+    }
+
     fn validate(&self, path: &Path) -> Result<(), ConfigError> {
         let bad = |field: &str, message: String| ConfigError::Invalid {
             file: path.to_path_buf(),
@@ -607,26 +696,7 @@ impl Config {
         if let Some(name) = &self.name {
             check_name(name).map_err(|m| bad("name", m))?;
         }
-        let ring = self.region.ring();
-        if ring.len() < 3 {
-            return Err(bad("region.polygon", "needs at least 3 distinct points".into()));
-        }
-        for [lon, lat] in &ring {
-            if !(-180.0..=180.0).contains(lon) || !(-84.0..=84.0).contains(lat) {
-                return Err(bad(
-                    "region",
-                    format!("point ({lon}, {lat}) is outside lon -180..180, lat -84..84 (UTM range)"),
-                ));
-            }
-        }
-        if let Region::Polygon(_) = self.region {
-            check_simple(&ring).map_err(|m| bad("region.polygon", m))?;
-        }
-        if let Region::Bbox([x0, y0, x1, y1]) = self.region {
-            if x0 >= x1 || y0 >= y1 {
-                return Err(bad("region.bbox", "must be [lon_min, lat_min, lon_max, lat_max] with min < max".into()));
-            }
-        }
+        self.check_region().map_err(|(field, m)| bad(field, m))?;
         let positive = [
             ("scale", self.scale),
             ("vertical_exaggeration", self.vertical_exaggeration),
@@ -660,6 +730,7 @@ impl Config {
         }
         let non_negative = [
             ("inputs.dem_outlier_m", self.inputs.dem_outlier_m),
+            ("inputs.dem_resolution_mm", self.inputs.dem_resolution_mm),
             ("base_thickness_mm", self.base_thickness_mm),
             ("fit_offset_mm", self.fit_offset_mm),
             ("min_overlap_mm2", self.min_overlap_mm2),
@@ -726,7 +797,7 @@ impl Config {
         let work = crate::limits::Work {
             rotations: self.segmentation.rotations,
             translations: self.segmentation.translations,
-            bbox: self.region.bbox(),
+            size_m: self.region.size_m(),
             scale: self.scale,
             cell_mm,
         };

@@ -34,8 +34,8 @@ pub struct Work {
     pub rotations: u32,
     /// See `rotations`.
     pub translations: u32,
-    /// The region's `[lon_min, lat_min, lon_max, lat_max]`.
-    pub bbox: [f64; 4],
+    /// The region's extent east–west and north–south, m.
+    pub size_m: [f64; 2],
     /// The scale denominator.
     pub scale: f64,
     /// The side of a segment cell (the bed's largest square less margins), mm.
@@ -69,7 +69,7 @@ pub fn check(w: &Work) -> Result<(), (&'static str, String)> {
         ));
     }
     let scale = s.scale;
-    let [w, d] = model_size_mm(s.bbox, scale);
+    let [w, d] = s.size_m.map(|m| m / scale * 1000.0);
     if w.max(d) > MAX_MODEL_SIDE_MM {
         let cell = s.cell_mm;
         let pieces = (w / cell).ceil() * (d / cell).ceil();
@@ -99,7 +99,13 @@ mod tests {
         let [w, d] = model_size_mm(bbox, 10000.0);
         // 0.1° of a great circle is 11.12 km: 1111.9 mm at 1:10000.
         assert!((w - 1111.9).abs() < 0.1 && (d - 1111.9).abs() < 0.1, "{w} {d}");
-        let mut c = Work { rotations: 10, translations: 10, bbox, scale: 1112.0, cell_mm: 190.0 };
+        let mut c = Work {
+            rotations: 10,
+            translations: 10,
+            size_m: model_size_mm(bbox, 1000.0),
+            scale: 1112.0,
+            cell_mm: 190.0,
+        };
         assert!(check(&c).is_ok(), "just under 10 m a side is allowed");
         c.scale = 1100.0;
         let (field, m) = check(&c).unwrap_err();

@@ -65,8 +65,9 @@ pub fn layers(t: &Terrain, tri: &Triangulated, m: &Marked) -> Vec<Layer> {
 }
 
 /// Removes from every piece what would print narrower than its layer's
-/// minimum width (a wedge where a grid line crosses a road at a shallow
-/// angle, a short neck the opening of the layer kept as a corner), and the
+/// minimum width once it has given up half its clearance (a wedge where a
+/// grid line crosses a road at a shallow angle, a neck or a taper the
+/// layer's test at the full outline width kept as a corner), and the
 /// same from its layer's area, so no bed is cut there.
 /// Pieces left with nothing are dropped. Returns what went, per layer.
 fn thin_cuts(
@@ -129,6 +130,12 @@ pub fn run(
     for (((s, lost), l), c) in segmented.layers.iter_mut().zip(losses).zip(&layers).zip(cut) {
         let t = Thinned { parts: lost.thin.parts + c.parts, area_mm2: lost.thin.area_mm2 + c.area_mm2 };
         let small = lost.small.parts;
+        tracing::debug!(
+            layer = %l.name,
+            before_cut_mm2 = format!("{:.2}", lost.thin.area_mm2),
+            of_pieces_mm2 = format!("{:.2}", c.area_mm2),
+            "thin parts removed"
+        );
         s.thin_parts = t.parts;
         s.thin_mm2 = t.area_mm2;
         s.dropped_components += small;

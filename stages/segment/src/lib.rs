@@ -45,7 +45,7 @@ use landscaper_model::progress::ProgressSink;
 use serde::{Deserialize, Serialize};
 
 /// Format version of [`Segmented`]; bump when the output changes.
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// Parameters of the stage.
 #[derive(Clone, Debug, Serialize, Deserialize)]

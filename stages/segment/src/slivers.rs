@@ -32,6 +32,11 @@ const NOISE_MM2: f64 = 1e-4;
 /// sliver; one touching at a corner does not.
 const MIN_SHARED_MM: f64 = 0.1;
 
+/// Rounds of [`eliminate`]: a sliver given to a neighbour can leave a part
+/// of it too thin there (its tip beyond the neighbour's edge), which the
+/// next round gives on; what is left after the last goes in the cut.
+const ROUNDS: usize = 3;
+
 /// What one layer gave up before it was cut.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Losses {
@@ -57,8 +62,28 @@ pub struct Rule {
 
 /// Splits every layer but the base (index 0) into what it keeps and its
 /// slivers, then gives each sliver to the neighbour that takes it and
-/// shares the longest boundary with it. Deterministic.
+/// shares the longest boundary with it; repeated
+/// while slivers move, at most [`ROUNDS`] times. Deterministic.
 pub fn eliminate(layers: &mut [Layer], rules: &[Rule], min_area_mm2: f64) -> Vec<Losses> {
+    let mut total = vec![Losses::default(); layers.len()];
+    for _ in 0..ROUNDS {
+        let losses = round(layers, rules, min_area_mm2);
+        let moved = losses.iter().any(|l| l.merged.parts > 0);
+        for (t, l) in total.iter_mut().zip(losses) {
+            for (a, b) in [(&mut t.thin, l.thin), (&mut t.small, l.small), (&mut t.merged, l.merged)] {
+                a.parts += b.parts;
+                a.area_mm2 += b.area_mm2;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    total
+}
+
+/// One round of [`eliminate`].
+fn round(layers: &mut [Layer], rules: &[Rule], min_area_mm2: f64) -> Vec<Losses> {
     let split: Vec<Split> = layers
         .par_iter()
         .zip(rules)
@@ -282,6 +307,34 @@ mod tests {
         // The house keeps its shape.
         assert!((layers[4].area.unsigned_area() - 21.6).abs() < 1e-9);
         assert_eq!(losses[0], Losses::default());
+    }
+
+    /// A path strip (0.6 mm) beside a road runs 2 mm past the road's end,
+    /// into a notch of a forest: the road takes the strip, and the next
+    /// round gives the tip it cannot print to the forest, which it fills.
+    #[test]
+    fn a_tip_left_too_thin_goes_on_in_the_next_round() {
+        let forest =
+            MultiPolygon(vec![rect(20.0, 2.6, 30.0, 10.0)]).union(&MultiPolygon(vec![rect(22.0, 0.0, 30.0, 2.6)]));
+        let mut layers = vec![
+            layer("base", vec![rect(-10.0, -10.0, 40.0, 40.0)]),
+            layer("forest", forest.0),
+            layer("roads", vec![rect(0.0, 0.0, 20.0, 2.0)]),
+            layer("paths", vec![rect(5.0, 2.0, 22.0, 2.6)]),
+        ];
+        let losses = eliminate(&mut layers, &[AREA; 4], 1.0);
+        assert!(layers[3].area.0.is_empty());
+        assert_eq!(losses[3].merged.parts, 1, "{:?}", losses[3]);
+        assert_eq!(losses[2].merged.parts, 1, "the road gave on the tip: {:?}", losses[2]);
+        assert!((layers[2].area.unsigned_area() - 49.0).abs() < 0.2, "{}", layers[2].area.unsigned_area());
+        assert!(
+            (layers[1].area.unsigned_area() - (74.0 + 20.8 + 1.2)).abs() < 0.2,
+            "{}",
+            layers[1].area.unsigned_area()
+        );
+        for l in &layers[1..3] {
+            assert!(thin_parts(&l.area, 1.2).0.is_empty(), "{} keeps a thin part", l.name);
+        }
     }
 
     #[test]

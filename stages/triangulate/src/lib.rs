@@ -27,7 +27,12 @@ use serde::{Deserialize, Serialize};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
 /// Format version of [`Triangulated`]; bump when the output changes.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
+
+/// The shortest default longest edge (mm): 4 cells of a fine grid (a DEM
+/// at `inputs.dem_resolution_mm`, 0.2 mm) would be 0.8 mm, a vertex per
+/// half a square millimetre where the error bound asks for far fewer.
+pub const MIN_DEFAULT_EDGE_MM: f64 = 2.0;
 
 /// The feature index used for the region outline in [`Boundary::feature`].
 pub const REGION: u32 = u32::MAX;
@@ -42,7 +47,8 @@ pub struct TriParams {
     /// Largest allowed vertical distance (mm) between the mesh and the DEM's
     /// bilinear surface at any grid sample inside the region.
     pub max_error_mm: f64,
-    /// Longest allowed edge (mm); `None` = 4 × the height grid spacing.
+    /// Longest allowed edge (mm); `None` = 4 × the height grid spacing, at
+    /// least [`MIN_DEFAULT_EDGE_MM`].
     pub max_edge_mm: Option<f64>,
 }
 
@@ -180,7 +186,7 @@ pub fn triangulate(t: &Terrain, p: &TriParams, progress: &dyn ProgressSink) -> R
     if !(p.max_error_mm.is_finite() && p.max_error_mm > 0.0) {
         return Err(TriError::BadParams(format!("max_error_mm must be > 0, got {}", p.max_error_mm)));
     }
-    let max_edge = p.max_edge_mm.unwrap_or(4.0 * g.spacing);
+    let max_edge = p.max_edge_mm.unwrap_or((4.0 * g.spacing).max(MIN_DEFAULT_EDGE_MM));
     if !(max_edge.is_finite() && max_edge > 0.0) {
         return Err(TriError::BadParams(format!("max_edge_mm must be > 0, got {max_edge}")));
     }

@@ -8,7 +8,8 @@
 //! * [`check_range`] rejects elevations no place on Earth has;
 //!   [`clamp_outliers`] clamps isolated spikes and pits.
 //! * [`fill_voids`] interpolates enclosed nodata voids.
-//! * [`resample`] warps a raster onto a north-up grid in another CRS.
+//! * [`average`] averages a raster finer than the model needs down to it;
+//!   [`resample`] warps a raster onto a north-up grid in another CRS.
 //!
 //! A [`Raster`] holds `f32` elevations, row-major from the first (normally
 //! northern) row, with `f32::NAN` for nodata; its [`GeoTransform`] locates
@@ -33,7 +34,7 @@ mod voids;
 pub use gdal_reader::read_dem_gdal;
 pub use mosaic::mosaic;
 pub use outliers::{check_range, clamp_outliers, EARTH_RANGE_M};
-pub use resample::resample;
+pub use resample::{average, resample};
 pub use voids::fill_voids;
 
 /// Axis-aligned affine georeferencing of a raster.
