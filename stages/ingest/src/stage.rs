@@ -255,7 +255,9 @@ pub fn summary(i: &Ingested) -> serde_json::Value {
 }
 
 /// Reads every DEM file (in parallel, each checked against the Earth's
-/// range) and mosaics them into one raster.
+/// range) and mosaics them into one raster: tiles of one grid side by
+/// side, tiles of different CRSs or resolutions resampled onto the finest
+/// ([`dem::warp_together`]).
 fn read_rasters(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Raster, IngestError> {
     progress.phase("reading DEM", p.dem.len() as u64);
     let dem_crs = match &p.dem_crs {
@@ -271,7 +273,18 @@ fn read_rasters(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Raster,
             r
         })
         .collect::<Result<_, _>>()?;
-    Ok(if rasters.len() == 1 { rasters.into_iter().next().expect("one") } else { dem::mosaic(rasters)? })
+    if rasters.len() == 1 {
+        return Ok(rasters.into_iter().next().expect("one"));
+    }
+    match dem::mosaic(rasters.clone()) {
+        Err(dem::DemError::MosaicMismatch { reason, .. }) => dem::warp_together(&rasters).ok_or_else(|| {
+            IngestError::Region(format!(
+                "the DEM files do not share a grid ({reason}) and, resampled onto the finest of them, would \
+                 exceed 400 million samples: give tiles of one grid, or fewer"
+            ))
+        }),
+        other => Ok(other?),
+    }
 }
 
 /// Runs ingest.

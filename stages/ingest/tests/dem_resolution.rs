@@ -1,7 +1,8 @@
 //! A DEM finer than the model needs is averaged down to
 //! `inputs.dem_resolution_mm` at scale: a 1 m grid at 1:10000 (0.2 mm is
 //! 2 m) gives the terrain of a 2 m grid of the same surface, without the
-//! 1 m detail that sampling it every 2 m would alias.
+//! 1 m detail that sampling it every 2 m would alias; and tiles of
+//! different CRSs and resolutions make one terrain.
 
 use std::fmt::Write;
 use std::path::Path;
@@ -36,6 +37,11 @@ fn write_grid(path: &Path, cell: f64, noise: f64) {
 
 /// Ingest of `dem` over the square less 150 m all round, at 1:10000.
 fn ingest(dem: &Path, resolution_mm: Option<f64>) -> landscaper_ingest::Ingested {
+    ingest_tiles(&[dem], resolution_mm)
+}
+
+/// [`ingest`] of several tiles.
+fn ingest_tiles(dems: &[&Path], resolution_mm: Option<f64>) -> landscaper_ingest::Ingested {
     let utm = Crs::parse("EPSG:32631").unwrap();
     let (m, far) = (150.0, SIDE_M - 150.0);
     let corners: Vec<(f64, f64)> =
@@ -50,11 +56,12 @@ fn ingest(dem: &Path, resolution_mm: Option<f64>) -> landscaper_ingest::Ingested
         lat[0],
         lon[1],
         lat[1],
-        dem.display().to_string()
+        dems[0].display().to_string()
     );
     let cfg = landscaper_model::Config::parse(&text, Path::new("m.json")).unwrap();
     let mut p = landscaper_ingest::IngestParams::from_config(&cfg);
-    p.dem = vec![dem.to_path_buf()];
+    p.dem = dems.iter().map(|d| d.to_path_buf()).collect();
+    p.dem_files = dems.len();
     landscaper_ingest::run(&p, &landscaper_model::NoProgress).unwrap()
 }
 
@@ -78,4 +85,65 @@ fn a_1_m_dem_at_1_10000_is_made_into_a_2_m_grid() {
     let native = ingest(&fine, Some(0.0));
     assert_eq!(native.summary.spacing_m, f.summary.dem_spacing_m);
     assert!(native.terrain.heights.nx > 2 * hf.nx - 10);
+}
+
+/// A Lambert-93 ASCII grid (with its `.prj`) of [`z`] with 2 m cells over
+/// the east half of the square.
+fn write_lambert_east(path: &Path) {
+    let (utm, l93) = (Crs::parse("EPSG:32631").unwrap(), Crs::parse("EPSG:2154").unwrap());
+    let to_l93 = |x: f64, y: f64| {
+        let (lon, lat) = utm.to_lonlat(x, y);
+        l93.from_lonlat(lon, lat)
+    };
+    let corners = [(500.0, 0.0), (SIDE_M, 0.0), (SIDE_M, SIDE_M), (500.0, SIDE_M)].map(|(x, y)| to_l93(X0 + x, Y0 + y));
+    let x0 = corners.iter().map(|c| c.0).fold(f64::INFINITY, f64::min).floor();
+    let y0 = corners.iter().map(|c| c.1).fold(f64::INFINITY, f64::min).floor();
+    let x1 = corners.iter().map(|c| c.0).fold(f64::NEG_INFINITY, f64::max).ceil();
+    let y1 = corners.iter().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max).ceil();
+    let (nx, ny) = (((x1 - x0) / 2.0).ceil() as usize, ((y1 - y0) / 2.0).ceil() as usize);
+    let mut s = format!("ncols {nx}\nnrows {ny}\nxllcorner {x0}\nyllcorner {y0}\ncellsize 2\nNODATA_value -9999\n");
+    for j in 0..ny {
+        let y = y0 + (ny as f64 - j as f64 - 0.5) * 2.0;
+        for i in 0..nx {
+            let (lon, lat) = l93.to_lonlat(x0 + (i as f64 + 0.5) * 2.0, y);
+            let (ux, uy) = utm.from_lonlat(lon, lat);
+            let inside = (X0 + 500.0..=X0 + SIDE_M).contains(&ux) && (Y0..=Y0 + SIDE_M).contains(&uy);
+            if inside {
+                write!(s, "{:.3} ", z(ux, uy)).unwrap();
+            } else {
+                s.push_str("-9999 ");
+            }
+        }
+        s.push('\n');
+    }
+    std::fs::write(path, s).unwrap();
+    std::fs::write(path.with_extension("prj"), r#"PROJCS["RGF93 / Lambert-93",AUTHORITY["EPSG","2154"]]"#).unwrap();
+}
+
+/// A 1 m UTM tile of the west 600 m and a 2 m Lambert-93 tile of the east
+/// half give the terrain of one 2 m UTM grid of the whole square.
+#[test]
+fn tiles_of_two_crss_and_resolutions_make_one_terrain() {
+    let dir = tempfile::tempdir().unwrap();
+    let (west, east, whole) =
+        (dir.path().join("west_1m.asc"), dir.path().join("east_l93.asc"), dir.path().join("whole_2m.asc"));
+    let n = 1000;
+    let mut s = format!("ncols 600\nnrows {n}\nxllcorner {X0}\nyllcorner {Y0}\ncellsize 1\nNODATA_value -9999\n");
+    for j in 0..n {
+        let y = Y0 + SIDE_M - (j as f64 + 0.5);
+        for i in 0..600 {
+            write!(s, "{:.3} ", z(X0 + i as f64 + 0.5, y)).unwrap();
+        }
+        s.push('\n');
+    }
+    std::fs::write(&west, s).unwrap();
+    write_lambert_east(&east);
+    write_grid(&whole, 2.0, 0.0);
+    let joined = ingest_tiles(&[&west, &east], None);
+    let one = ingest(&whole, None);
+    let (a, b) = (&joined.terrain.heights, &one.terrain.heights);
+    assert_eq!((a.nx, a.ny, a.origin), (b.nx, b.ny, b.origin), "one lattice");
+    let worst = a.z.iter().zip(&b.z).map(|(p, q)| (p - q).abs()).fold(0.0f32, f32::max);
+    assert!(worst < 0.01, "the two tiles are {worst} mm off the one grid");
+    assert_eq!(joined.summary.dem_crs, "EPSG:32631 (WGS 84 / UTM zone 31N)", "the finest tile's CRS");
 }

@@ -34,7 +34,7 @@ mod voids;
 pub use gdal_reader::read_dem_gdal;
 pub use mosaic::mosaic;
 pub use outliers::{check_range, clamp_outliers, EARTH_RANGE_M};
-pub use resample::{average, resample};
+pub use resample::{average, resample, warp_together};
 pub use voids::fill_voids;
 
 /// Axis-aligned affine georeferencing of a raster.

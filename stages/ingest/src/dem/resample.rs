@@ -88,6 +88,63 @@ pub fn average(r: &Raster, f: usize) -> Raster {
     }
 }
 
+/// Most samples [`warp_together`] makes (a 1 m grid of 20 × 20 km).
+const MAX_JOINED_SAMPLES: usize = 400_000_000;
+
+/// Rasters of different CRSs or resolutions as one: each resampled
+/// (bilinearly) onto the lattice of the finest of them, in its CRS,
+/// extended over all of them; where several cover a sample the first valid
+/// one in input order wins. `None` if that lattice would exceed
+/// [`MAX_JOINED_SAMPLES`]. Rows in parallel.
+pub fn warp_together(rasters: &[Raster]) -> Option<Raster> {
+    let finest = (0..rasters.len())
+        .min_by(|&a, &b| super::native_spacing_m(&rasters[a]).total_cmp(&super::native_spacing_m(&rasters[b])))?;
+    let t = &rasters[finest];
+    let g = t.transform;
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for r in rasters {
+        let [x0, y0, x1, y1] = r.bounds();
+        for k in 0..=32 {
+            let f = k as f64 / 32.0;
+            for (x, y) in
+                [(x0 + f * (x1 - x0), y0), (x0 + f * (x1 - x0), y1), (x0, y0 + f * (y1 - y0)), (x1, y0 + f * (y1 - y0))]
+            {
+                let (px, py) = if r.crs == t.crs {
+                    (x, y)
+                } else {
+                    let (lon, lat) = r.crs.to_lonlat(x, y);
+                    t.crs.from_lonlat(lon, lat)
+                };
+                let (c, w) = g.to_pixel(px, py);
+                lo = [lo[0].min(c), lo[1].min(w)];
+                hi = [hi[0].max(c), hi[1].max(w)];
+            }
+        }
+    }
+    let (c0, r0) = (lo[0].floor(), lo[1].floor());
+    let (width, height) = ((hi[0].ceil() - c0) as usize + 1, (hi[1].ceil() - r0) as usize + 1);
+    if width.checked_mul(height).is_none_or(|n| n > MAX_JOINED_SAMPLES) {
+        return None;
+    }
+    let (origin_x, origin_y) = g.pixel_center(c0, r0);
+    let transform = GeoTransform { origin_x, origin_y, dx: g.dx, dy: g.dy };
+    let mut data = vec![f32::NAN; width * height];
+    data.par_chunks_mut(width).enumerate().for_each(|(j, row)| {
+        for (i, out) in row.iter_mut().enumerate() {
+            let (x, y) = transform.pixel_center(i as f64, j as f64);
+            let (lon, lat) = t.crs.to_lonlat(x, y);
+            let v = rasters.iter().find_map(|r| {
+                let (sx, sy) = if r.crs == t.crs { (x, y) } else { r.crs.from_lonlat(lon, lat) };
+                r.sample_bilinear(sx, sy)
+            });
+            if let Some(v) = v {
+                *out = v as f32;
+            }
+        }
+    });
+    Some(Raster { width, height, data, transform, crs: t.crs, source: t.source.clone() })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
