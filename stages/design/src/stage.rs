@@ -57,9 +57,6 @@ struct Foot {
     gone: Vec<Polygon<f64>>,
 }
 
-/// How many times [`foot`] takes away what prints too thin.
-const THIN_ROUNDS: usize = 3;
-
 /// The footprint of `piece` after its offset. A layer piece's parts that
 /// print narrower than the layer's minimum width, and its islands smaller
 /// than a square of that width or with less volume than
@@ -76,17 +73,8 @@ fn foot(piece: &Piece, t: &Terrain, style: &LayerStyle, p: &DesignParams) -> Foo
         let (parts, slivers) = layer_footprint(&MultiPolygon(vec![poly.clone()]), c);
         f.slivers += slivers;
         // What still prints too thin (segment removed almost all of it from
-        // the outlines; the rest is a few micrometres off) is a crumb too,
-        // and so is what taking it away leaves too thin.
-        let (mut parts, mut thin) = (parts, 0);
-        for _ in 0..THIN_ROUNDS {
-            let (rest, t) = landscaper_model::width::remove_thin(&parts, style.min_width_mm);
-            parts = rest;
-            thin += t.parts;
-            if t.parts == 0 {
-                break;
-            }
-        }
+        // the outlines; the rest is a few micrometres off) is a crumb too.
+        let (parts, thin) = landscaper_model::width::remove_thin(&parts, style.min_width_mm);
         let (keep, crumbs): (Vec<_>, Vec<_>) = parts.0.into_iter().partition(|q| {
             let a = q.unsigned_area();
             a >= min_area && a * style.thickness_mm >= p.min_volume_mm3
@@ -95,7 +83,7 @@ fn foot(piece: &Piece, t: &Terrain, style: &LayerStyle, p: &DesignParams) -> Foo
             f.gone.push(poly.clone());
             f.crumbs += 1;
         } else {
-            f.crumbs += crumbs.len() + thin;
+            f.crumbs += crumbs.len() + thin.parts;
         }
         f.footprint.0.extend(keep);
     }

@@ -17,7 +17,8 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::classes::{default_feature_classes, FeatureClass};
-use crate::fields::{check_name, check_simple};
+use crate::fields::check_name;
+pub use crate::region::Region;
 
 /// A whole model description.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -104,63 +105,6 @@ pub struct Config {
 /// The precedence of the default classes where they overlap.
 pub const DEFAULT_PRIORITIES: [&str; 9] =
     ["water", "waterways", "railways", "roads", "paths", "buildings", "residential", "grass", "forest"];
-
-/// The region: a lon/lat bounding box or polygon, or a rectangle in the
-/// model's CRS.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields, rename_all = "snake_case")]
-pub enum Region {
-    /// `[lon_min, lat_min, lon_max, lat_max]` in degrees (WGS84).
-    Bbox([f64; 4]),
-    /// A closed ring of `[lon, lat]` points (WGS84); the last point may repeat the first.
-    Polygon(Vec<[f64; 2]>),
-    /// `[x_min, y_min, x_max, y_max]` in metres in the model's `crs` (which
-    /// must be given): the model is exactly this rectangle at scale (a lon/lat
-    /// box comes out skewed by the meridians' convergence).
-    Rect([f64; 4]),
-}
-
-impl Region {
-    /// The region's outline as a ring of points (not repeated at the end):
-    /// lon/lat, or for a `rect` metres in the model's CRS.
-    pub fn ring(&self) -> Vec<[f64; 2]> {
-        match self {
-            Region::Rect([x0, y0, x1, y1]) => {
-                vec![[*x0, *y0], [*x1, *y0], [*x1, *y1], [*x0, *y1]]
-            }
-            Region::Bbox([x0, y0, x1, y1]) => {
-                vec![[*x0, *y0], [*x1, *y0], [*x1, *y1], [*x0, *y1]]
-            }
-            Region::Polygon(p) => {
-                let mut p = p.clone();
-                if p.len() > 1 && p.first() == p.last() {
-                    p.pop();
-                }
-                p
-            }
-        }
-    }
-
-    /// The region's extent east–west and north–south, metres: exact for a
-    /// `rect`, on a sphere for a lon/lat region (good to a fraction of a
-    /// per cent).
-    pub fn size_m(&self) -> [f64; 2] {
-        match self {
-            Region::Rect([x0, y0, x1, y1]) => [x1 - x0, y1 - y0],
-            _ => crate::limits::model_size_mm(self.bbox(), 1000.0),
-        }
-    }
-
-    /// `[min, min, max, max]` of the region's [`ring`](Region::ring).
-    pub fn bbox(&self) -> [f64; 4] {
-        let r = self.ring();
-        let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
-        for [x, y] in r {
-            b = [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)];
-        }
-        b
-    }
-}
 
 /// The printer: bed shape, height and nozzle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -650,43 +594,6 @@ impl Config {
         self.name.as_deref().unwrap_or("model")
     }
 
-    /// The region's own checks, as (field, message).
-    fn check_region(&self) -> Result<(), (&'static str, String)> {
-        if let Region::Rect([x0, y0, x1, y1]) = self.region {
-            if self.crs.is_none() {
-                return Err((
-                    "region.rect",
-                    "is in metres of the model CRS: set `crs` too (e.g. \"EPSG:2154\")".into(),
-                ));
-            }
-            if !(x0 < x1 && y0 < y1) {
-                return Err(("region.rect", "must be [x_min, y_min, x_max, y_max] with min < max".into()));
-            }
-            return Ok(());
-        }
-        let ring = self.region.ring();
-        if ring.len() < 3 {
-            return Err(("region.polygon", "needs at least 3 distinct points".into()));
-        }
-        for [lon, lat] in &ring {
-            if !(-180.0..=180.0).contains(lon) || !(-84.0..=84.0).contains(lat) {
-                return Err((
-                    "region",
-                    format!("point ({lon}, {lat}) is outside lon -180..180, lat -84..84 (UTM range)"),
-                ));
-            }
-        }
-        if let Region::Polygon(_) = self.region {
-            check_simple(&ring).map_err(|m| ("region.polygon", m))?;
-        }
-        if let Region::Bbox([x0, y0, x1, y1]) = self.region {
-            if x0 >= x1 || y0 >= y1 {
-                return Err(("region.bbox", "must be [lon_min, lat_min, lon_max, lat_max] with min < max".into()));
-            }
-        }
-        Ok(())
-    }
-
     fn validate(&self, path: &Path) -> Result<(), ConfigError> {
         let bad = |field: &str, message: String| ConfigError::Invalid {
             file: path.to_path_buf(),
@@ -696,7 +603,7 @@ impl Config {
         if let Some(name) = &self.name {
             check_name(name).map_err(|m| bad("name", m))?;
         }
-        self.check_region().map_err(|(field, m)| bad(field, m))?;
+        self.region.check(self.crs.is_some()).map_err(|(field, m)| bad(field, m))?;
         let positive = [
             ("scale", self.scale),
             ("vertical_exaggeration", self.vertical_exaggeration),

@@ -8,6 +8,7 @@ pub mod classes;
 pub mod config;
 mod fields;
 pub mod limits;
+mod region;
 pub mod terrain;
 pub mod width;
 
