@@ -163,6 +163,28 @@ impl Dag {
         edges.into_iter().map(|e| e.source()).collect()
     }
 
+    /// The DAG as a Graphviz graph: every stage (name and version) and the
+    /// input files it reads, with an edge from each stage to the ones that
+    /// consume its output.
+    pub fn dot(&self) -> String {
+        let mut out =
+            String::from("digraph landscaper {\n  rankdir=LR;\n  node [shape=box, fontname=\"sans-serif\"];\n");
+        for n in self.graph.node_indices() {
+            let node = &self.graph[n];
+            out += &format!("  \"{}\" [label=\"{}\\nv{}\"];\n", node.name, node.name, node.version);
+            for f in &node.files {
+                let file = f.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+                out += &format!("  \"{file}\" [shape=note];\n  \"{file}\" -> \"{}\";\n", node.name);
+            }
+        }
+        for e in self.graph.edge_indices() {
+            if let Some((a, b)) = self.graph.edge_endpoints(e) {
+                out += &format!("  \"{}\" -> \"{}\";\n", self.graph[a].name, self.graph[b].name);
+            }
+        }
+        out + "}\n"
+    }
+
     /// Stages in topological order, and every key. Fails if an input file cannot be read.
     pub fn resolve(&mut self) -> Result<Vec<(NodeIndex, Key)>, RunError> {
         if self.order.is_empty() {

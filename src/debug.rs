@@ -21,7 +21,7 @@ pub fn mark(i: &Ingested, t: &Triangulated, m: &Marked) -> String {
         .map(|s| {
             let class = terrain.classes.get(s.class as usize).map(String::as_str).unwrap_or("base");
             let ancestors = if s.feature == u32::MAX { vec![] } else { landscaper_mark::ancestors(m, s.feature) };
-            let mp = landscaper_mark::submesh::polygons(s, &t.mesh);
+            let mp = landscaper_mark::polygons(s, &t.mesh);
             json!({
                 "type": "Feature",
                 "properties": {

@@ -6,7 +6,8 @@
 //! * [`build`] is what `landscaper build` does: run, then write the outputs;
 //! * [`debug`] writes `--debug-geojson` files;
 //! * [`report`] writes `report.json` and the terminal table;
-//! * [`progress`] draws progress bars.
+//! * [`progress`] draws progress bars;
+//! * [`slice`] compares a build's estimates with PrusaSlicer's.
 pub mod build;
 pub mod dag;
 pub mod debug;
@@ -16,5 +17,6 @@ pub mod pipeline;
 pub mod plan;
 pub mod progress;
 pub mod report;
+pub mod slice;
 
 pub use build::{build, BuildOptions, Error};

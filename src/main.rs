@@ -1,9 +1,9 @@
 //! The `landscaper` command line.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use landscaper::build::{open_store, BuildOptions, Error};
 use landscaper::pipeline::Pipeline;
 use landscaper_model::Config;
@@ -31,12 +31,8 @@ enum Cmd {
         /// Output directory.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Cache directory (default $LANDSCAPER_CACHE_DIR or ~/.cache/landscaper).
-        #[arg(long)]
-        cache_dir: Option<PathBuf>,
-        /// Recompute every stage; read and write no cache.
-        #[arg(long)]
-        no_cache: bool,
+        #[command(flatten)]
+        cache: CacheOpts,
         /// Also write OUT/debug/<stage>.geojson.
         #[arg(long)]
         debug_geojson: bool,
@@ -51,23 +47,25 @@ enum Cmd {
         /// Output directory (default out/demo).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Cache directory (default $LANDSCAPER_CACHE_DIR or ~/.cache/landscaper).
-        #[arg(long)]
-        cache_dir: Option<PathBuf>,
-        /// Recompute every stage; read and write no cache.
-        #[arg(long)]
-        no_cache: bool,
+        #[command(flatten)]
+        cache: CacheOpts,
     },
     /// Validate a config and read its inputs as a build would (the first stage, cached for the build), without building.
     Check {
         /// The model config (JSON).
         config: PathBuf,
-        /// Cache directory (default $LANDSCAPER_CACHE_DIR or ~/.cache/landscaper)
+        #[command(flatten)]
+        cache: CacheOpts,
+    },
+    /// Slice every session file of a finished build with PrusaSlicer (which
+    /// must be installed) and compare its filament and time with the
+    /// build's; writes OUT/slicer.json.
+    Slice {
+        /// The model config (JSON) the build was made from.
+        config: PathBuf,
+        /// The build's output directory (default: as `build`).
         #[arg(long)]
-        cache_dir: Option<PathBuf>,
-        /// Read and write no cache.
-        #[arg(long)]
-        no_cache: bool,
+        out: Option<PathBuf>,
     },
     /// Print the config's JSON Schema.
     Schema,
@@ -78,6 +76,9 @@ enum Cmd {
         /// Cache directory.
         #[arg(long)]
         cache_dir: Option<PathBuf>,
+        /// Print the DAG as a Graphviz graph instead (`| dot -Tsvg`).
+        #[arg(long)]
+        dot: bool,
     },
     /// Inspect or clean the cache.
     Cache {
@@ -87,6 +88,17 @@ enum Cmd {
         #[arg(long, global = true)]
         cache_dir: Option<PathBuf>,
     },
+}
+
+/// Where the cache is, and whether to use it.
+#[derive(Args)]
+struct CacheOpts {
+    /// Cache directory (default $LANDSCAPER_CACHE_DIR or ~/.cache/landscaper).
+    #[arg(long)]
+    cache_dir: Option<PathBuf>,
+    /// Recompute every stage; read and write no cache.
+    #[arg(long)]
+    no_cache: bool,
 }
 
 #[derive(Subcommand)]
@@ -155,7 +167,7 @@ fn init_logging(verbose: u8, quiet: bool) {
 
 fn run(cli: Cli) -> Result<(), Error> {
     match cli.cmd {
-        Cmd::Build { config, out, cache_dir, no_cache, debug_geojson, allow_incomplete } => {
+        Cmd::Build { config, out, cache: CacheOpts { cache_dir, no_cache }, debug_geojson, allow_incomplete } => {
             let cfg = Config::load(&config)?;
             let opts = BuildOptions { out, cache_dir, no_cache, debug_geojson, quiet: cli.quiet };
             let (report, out) = landscaper::build(&cfg, &opts)?;
@@ -165,34 +177,16 @@ fn run(cli: Cli) -> Result<(), Error> {
             }
             finish(&report, allow_incomplete)
         }
-        Cmd::Demo { out, cache_dir, no_cache } => {
-            let out = out.unwrap_or_else(|| PathBuf::from("out").join("demo"));
-            landscaper::build::prepare_out(&out)?;
-            let input = out.join("input");
-            let config = landscaper::demo::write_inputs(&input)
-                .map_err(|e| Error::Internal(format!("{}: cannot write the demo inputs: {e}", input.display())))?;
+        Cmd::Demo { out, cache } => demo(out, cache, cli.quiet),
+        Cmd::Check { config, cache } => check(&config, cache, cli.quiet),
+        Cmd::Slice { config, out } => {
             let cfg = Config::load(&config)?;
-            let opts = BuildOptions { out: Some(out), cache_dir, no_cache, debug_geojson: false, quiet: cli.quiet };
-            let (report, out) = landscaper::build(&cfg, &opts)?;
-            if !cli.quiet {
-                print!("{}", report.table());
-                println!("wrote {} (inputs: {})", out.join("report.json").display(), config.display());
+            let out = landscaper::build::out_dir(&cfg, &BuildOptions { out, ..BuildOptions::default() });
+            let cmp = landscaper::slice::slice(&cfg, &out)?;
+            for c in &cmp {
+                println!("{c}");
             }
-            finish(&report, false)
-        }
-        Cmd::Check { config, cache_dir, no_cache } => {
-            let cfg = Config::load(&config)?;
-            let summary = landscaper::build::check(&cfg, cache_dir.as_deref(), no_cache)?;
-            if !cli.quiet {
-                println!(
-                    "{}: ok ({} DEM file(s), {} OSM file(s), {} feature classes)",
-                    config.display(),
-                    cfg.inputs.dem.len(),
-                    cfg.inputs.osm.len(),
-                    cfg.features.len()
-                );
-                print!("{}", check_lines(&summary));
-            }
+            println!("{}", landscaper::slice::totals(&cmp));
             Ok(())
         }
         Cmd::Schema => {
@@ -200,67 +194,112 @@ fn run(cli: Cli) -> Result<(), Error> {
             println!("{}", serde_json::to_string_pretty(&schema).map_err(|e| Error::Internal(e.to_string()))?);
             Ok(())
         }
-        Cmd::Stages { config, cache_dir } => {
-            let cfg = Config::load(&config)?;
-            let store = open_store(cache_dir.as_deref())?;
-            let mut p = Pipeline::new(&cfg);
-            let keys = p.dag.resolve()?;
-            println!("{:<12} {:<64} {:<7} after", "stage", "key", "cached");
-            for (n, key) in keys {
-                let node = p.dag.node(n);
-                let deps: Vec<_> = p.dag.deps(n).into_iter().map(|d| p.dag.node(d).name).collect();
-                // A damaged blob is not a cached output: the build recomputes it.
-                let cached = match store.verify(node.name, &key) {
-                    None => "no",
-                    Some(Ok(())) => "yes",
-                    Some(Err(_)) => "damaged",
-                };
-                println!("{:<12} {:<64} {:<7} {}", node.name, key.hex(), cached, deps.join(", "));
+        Cmd::Stages { config, cache_dir, dot } => stages(&config, cache_dir, dot),
+        Cmd::Cache { cmd, cache_dir } => cache(cmd, cache_dir),
+    }
+}
+
+/// `landscaper demo`: writes the embedded valley's inputs, then builds it.
+fn demo(out: Option<PathBuf>, CacheOpts { cache_dir, no_cache }: CacheOpts, quiet: bool) -> Result<(), Error> {
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join("demo"));
+    landscaper::build::prepare_out(&out)?;
+    let input = out.join("input");
+    let config = landscaper::demo::write_inputs(&input)
+        .map_err(|e| Error::Internal(format!("{}: cannot write the demo inputs: {e}", input.display())))?;
+    let cfg = Config::load(&config)?;
+    let opts = BuildOptions { out: Some(out), cache_dir, no_cache, debug_geojson: false, quiet };
+    let (report, out) = landscaper::build(&cfg, &opts)?;
+    if !quiet {
+        print!("{}", report.table());
+        println!("wrote {} (inputs: {})", out.join("report.json").display(), config.display());
+    }
+    finish(&report, false)
+}
+
+/// `landscaper check`: the config and its inputs, read as a build would.
+fn check(config: &Path, CacheOpts { cache_dir, no_cache }: CacheOpts, quiet: bool) -> Result<(), Error> {
+    let cfg = Config::load(config)?;
+    let summary = landscaper::build::check(&cfg, cache_dir.as_deref(), no_cache)?;
+    if !quiet {
+        println!(
+            "{}: ok ({} DEM file(s), {} OSM file(s), {} feature classes)",
+            config.display(),
+            cfg.inputs.dem.len(),
+            cfg.inputs.osm.len(),
+            cfg.features.len()
+        );
+        print!("{}", check_lines(&summary));
+    }
+    Ok(())
+}
+
+/// `landscaper stages`: the DAG with every stage's key and whether it is
+/// cached, or (`dot`) the DAG as a Graphviz graph.
+fn stages(config: &Path, cache_dir: Option<PathBuf>, dot: bool) -> Result<(), Error> {
+    let cfg = Config::load(config)?;
+    let mut p = Pipeline::new(&cfg);
+    if dot {
+        print!("{}", p.dag.dot());
+        return Ok(());
+    }
+    let keys = p.dag.resolve()?;
+    let store = open_store(cache_dir.as_deref())?;
+    println!("{:<12} {:<64} {:<7} after", "stage", "key", "cached");
+    for (n, key) in keys {
+        let node = p.dag.node(n);
+        let deps: Vec<_> = p.dag.deps(n).into_iter().map(|d| p.dag.node(d).name).collect();
+        // A damaged blob is not a cached output: the build recomputes it.
+        let cached = match store.verify(node.name, &key) {
+            None => "no",
+            Some(Ok(())) => "yes",
+            Some(Err(_)) => "damaged",
+        };
+        println!("{:<12} {:<64} {:<7} {}", node.name, key.hex(), cached, deps.join(", "));
+    }
+    Ok(())
+}
+
+/// `landscaper cache …`: stats, clear, gc.
+fn cache(cmd: CacheCmd, cache_dir: Option<PathBuf>) -> Result<(), Error> {
+    let store = open_store(cache_dir.as_deref())?;
+    match cmd {
+        CacheCmd::Stats => {
+            let stats = store.stats().map_err(|e| Error::Internal(e.to_string()))?;
+            println!("cache {}", store.root().display());
+            for (stage, n, bytes) in &stats.stages {
+                println!("{stage:<12} {n:>6} blobs {:>12}", human(*bytes));
             }
-            Ok(())
+            let (n, bytes) = stats.total();
+            println!("{:<12} {n:>6} blobs {:>12}", "total", human(bytes));
+            if stats.orphans.0 > 0 {
+                println!(
+                    "{:<12} {:>6} files {:>12} (temporary files of killed builds: `cache gc` removes them)",
+                    "orphans",
+                    stats.orphans.0,
+                    human(stats.orphans.1)
+                );
+            }
         }
-        Cmd::Cache { cmd, cache_dir } => {
-            let store = open_store(cache_dir.as_deref())?;
-            match cmd {
-                CacheCmd::Stats => {
-                    let stats = store.stats().map_err(|e| Error::Internal(e.to_string()))?;
-                    println!("cache {}", store.root().display());
-                    for (stage, n, bytes) in &stats.stages {
-                        println!("{stage:<12} {n:>6} blobs {:>12}", human(*bytes));
-                    }
-                    let (n, bytes) = stats.total();
-                    println!("{:<12} {n:>6} blobs {:>12}", "total", human(bytes));
-                    if stats.orphans.0 > 0 {
-                        println!(
-                            "{:<12} {:>6} files {:>12} (temporary files of killed builds: `cache gc` removes them)",
-                            "orphans",
-                            stats.orphans.0,
-                            human(stats.orphans.1)
-                        );
-                    }
-                }
-                CacheCmd::Clear => {
-                    let (n, bytes) = store.clear().map_err(|e| Error::Internal(e.to_string()))?;
-                    println!("removed {n} blobs ({})", human(bytes));
-                }
-                CacheCmd::Gc { configs } => {
-                    let mut live = std::collections::BTreeSet::new();
-                    for c in &configs {
-                        let cfg = Config::load(c)?;
-                        let mut p = Pipeline::new(&cfg);
-                        for (n, key) in p.dag.resolve()? {
-                            live.insert((p.dag.node(n).name.to_string(), key));
-                        }
-                    }
-                    let (n, bytes) = store
-                        .gc(&|stage, key| live.contains(&(stage.to_string(), *key)))
-                        .map_err(|e| Error::Internal(e.to_string()))?;
-                    println!("removed {n} blobs ({}); kept what {} config(s) reach", human(bytes), configs.len());
+        CacheCmd::Clear => {
+            let (n, bytes) = store.clear().map_err(|e| Error::Internal(e.to_string()))?;
+            println!("removed {n} blobs ({})", human(bytes));
+        }
+        CacheCmd::Gc { configs } => {
+            let mut live = std::collections::BTreeSet::new();
+            for c in &configs {
+                let cfg = Config::load(c)?;
+                let mut p = Pipeline::new(&cfg);
+                for (n, key) in p.dag.resolve()? {
+                    live.insert((p.dag.node(n).name.to_string(), key));
                 }
             }
-            Ok(())
+            let (n, bytes) = store
+                .gc(&|stage, key| live.contains(&(stage.to_string(), *key)))
+                .map_err(|e| Error::Internal(e.to_string()))?;
+            println!("removed {n} blobs ({}); kept what {} config(s) reach", human(bytes), configs.len());
         }
     }
+    Ok(())
 }
 
 /// The figures of `check` a user wants before building: the region's size

@@ -105,7 +105,7 @@ pub fn design_params(cfg: &Config) -> DesignParams {
         max_height_mm: cfg.printer.max_height_mm,
         bed,
         min_thickness_mm: cfg.printer.nozzle_mm,
-        labels: cfg.labels.engrave.then_some(landscaper_design::engrave::LabelParams {
+        labels: cfg.labels.engrave.then_some(landscaper_design::LabelParams {
             depth_mm: cfg.labels.depth_mm,
             stroke_mm: cfg.labels.stroke_mm,
             min_height_mm: cfg.labels.min_height_mm,
@@ -155,7 +155,7 @@ pub fn segment_params(cfg: &Config) -> SegParams {
         keep_outline: cfg
             .features
             .iter()
-            .filter(|c| c.kind == landscaper_model::classes::FeatureKind::Building)
+            .filter(|c| c.kind == landscaper_model::FeatureKind::Building)
             .map(|c| c.name.clone())
             .collect(),
     }
@@ -209,88 +209,98 @@ impl Pipeline {
     /// Builds the DAG for a config.
     pub fn new(cfg: &Config) -> Pipeline {
         let mut dag = Dag::new();
-        let ip = IngestParams::from_config(cfg);
-        let files = ip.files();
-        let ingest = dag.add(
-            Node::new(
-                "ingest",
-                landscaper_ingest::VERSION,
-                params(&ip),
-                move |_, progress| Ok(landscaper_ingest::run(&ip, progress)?),
-                landscaper_ingest::summary,
-            )
-            .with_files(files),
-            &[],
-        );
-        let tp = TriParams { max_error_mm: cfg.triangulation.max_error_mm, max_edge_mm: cfg.triangulation.max_edge_mm };
-        let triangulate = dag.add(
-            Node::new(
-                "triangulate",
-                landscaper_triangulate::VERSION,
-                params(&tp),
-                move |i, progress| {
-                    Ok(landscaper_triangulate::triangulate(&i.get::<Ingested>(0).terrain, &tp, progress)?)
-                },
-                |t: &Triangulated| params(&t.summary),
-            ),
-            &[ingest],
-        );
-        let class_index = |name: &String| cfg.features.iter().position(|c| &c.name == name).expect("validated") as u16;
-        let mp = MarkParams {
-            priorities: cfg.effective_priorities().iter().map(class_index).collect(),
-            min_overlap_mm2: cfg.min_overlap_mm2,
-        };
-        let mark = dag.add(
-            Node::new(
-                "mark",
-                landscaper_mark::VERSION,
-                params(&mp),
-                move |i, progress| {
-                    Ok(landscaper_mark::mark(&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1), &mp, progress)?)
-                },
-                |m: &Marked| params(&m.summary),
-            ),
-            &[ingest, triangulate],
-        );
-        let sp = segment_params(cfg);
-        let segment = dag.add(
-            Node::new(
-                "segment",
-                landscaper_segment::VERSION,
-                params(&sp),
-                move |i, progress| {
-                    let (t, tri, m) = (&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1), i.get::<Marked>(2));
-                    Ok(landscaper_segment::run(t, tri, m, &sp, progress)?)
-                },
-                segment_summary,
-            ),
-            &[ingest, triangulate, mark],
-        );
-        let dp = design_params(cfg);
-        let design = dag.add(
-            Node::new(
-                "design",
-                landscaper_design::VERSION,
-                params(&dp),
-                move |i, progress| {
-                    let (t, tri) = (&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1));
-                    Ok(landscaper_design::design(t, tri, i.get::<SegmentOutput>(2), &dp, progress)?)
-                },
-                design_summary,
-            ),
-            &[ingest, triangulate, segment],
-        );
-        let pp = pack_params(cfg);
-        let pack = dag.add(
-            Node::new(
-                "pack",
-                landscaper_pack::VERSION,
-                params(&pp),
-                move |i, progress| Ok(landscaper_pack::pack(i.get::<Designed>(0), &pp, progress)?),
-                |p: &Packed| params(&p.summary),
-            ),
-            &[design],
-        );
+        let ingest = dag.add(ingest_node(cfg), &[]);
+        let triangulate = dag.add(triangulate_node(cfg), &[ingest]);
+        let mark = dag.add(mark_node(cfg), &[ingest, triangulate]);
+        let segment = dag.add(segment_node(cfg), &[ingest, triangulate, mark]);
+        let design = dag.add(design_node(cfg), &[ingest, triangulate, segment]);
+        let pack = dag.add(pack_node(cfg), &[design]);
         Pipeline { dag, ingest, triangulate, mark, segment, design, pack }
     }
+}
+
+/// Ingest: the DEM and OSM files to a terrain with features (no inputs).
+fn ingest_node(cfg: &Config) -> Node {
+    let ip = IngestParams::from_config(cfg);
+    let files = ip.files();
+    Node::new(
+        "ingest",
+        landscaper_ingest::VERSION,
+        params(&ip),
+        move |_, progress| Ok(landscaper_ingest::run(&ip, progress)?),
+        landscaper_ingest::summary,
+    )
+    .with_files(files)
+}
+
+/// Triangulate: the terrain (ingest) to a TIN with every feature boundary.
+fn triangulate_node(cfg: &Config) -> Node {
+    let tp = TriParams { max_error_mm: cfg.triangulation.max_error_mm, max_edge_mm: cfg.triangulation.max_edge_mm };
+    Node::new(
+        "triangulate",
+        landscaper_triangulate::VERSION,
+        params(&tp),
+        move |i, progress| Ok(landscaper_triangulate::triangulate(&i.get::<Ingested>(0).terrain, &tp, progress)?),
+        |t: &Triangulated| params(&t.summary),
+    )
+}
+
+/// Mark: the TIN's faces per feature (ingest, triangulate).
+fn mark_node(cfg: &Config) -> Node {
+    let class_index = |name: &String| cfg.features.iter().position(|c| &c.name == name).expect("validated") as u16;
+    let mp = MarkParams {
+        priorities: cfg.effective_priorities().iter().map(class_index).collect(),
+        min_overlap_mm2: cfg.min_overlap_mm2,
+    };
+    Node::new(
+        "mark",
+        landscaper_mark::VERSION,
+        params(&mp),
+        move |i, progress| {
+            Ok(landscaper_mark::mark(&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1), &mp, progress)?)
+        },
+        |m: &Marked| params(&m.summary),
+    )
+}
+
+/// Segment: pieces per layer (ingest, triangulate, mark).
+fn segment_node(cfg: &Config) -> Node {
+    let sp = segment_params(cfg);
+    Node::new(
+        "segment",
+        landscaper_segment::VERSION,
+        params(&sp),
+        move |i, progress| {
+            let (t, tri, m) = (&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1), i.get::<Marked>(2));
+            Ok(landscaper_segment::run(t, tri, m, &sp, progress)?)
+        },
+        segment_summary,
+    )
+}
+
+/// Design: printable solids (ingest, triangulate, segment).
+fn design_node(cfg: &Config) -> Node {
+    let dp = design_params(cfg);
+    Node::new(
+        "design",
+        landscaper_design::VERSION,
+        params(&dp),
+        move |i, progress| {
+            let (t, tri) = (&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1));
+            Ok(landscaper_design::design(t, tri, i.get::<SegmentOutput>(2), &dp, progress)?)
+        },
+        design_summary,
+    )
+}
+
+/// Pack: print sessions (design).
+fn pack_node(cfg: &Config) -> Node {
+    let pp = pack_params(cfg);
+    Node::new(
+        "pack",
+        landscaper_pack::VERSION,
+        params(&pp),
+        move |i, progress| Ok(landscaper_pack::pack(i.get::<Designed>(0), &pp, progress)?),
+        |p: &Packed| params(&p.summary),
+    )
 }

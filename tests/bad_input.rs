@@ -127,3 +127,18 @@ fn logs_to_a_pipe_have_no_colour_codes() {
     assert!(err.contains("INFO"), "the -v log is on stderr: {err}");
     assert!(!err.contains('\u{1b}'), "colour codes in a pipe: {err:?}");
 }
+
+#[test]
+fn slicing_a_model_not_yet_built_says_to_build_it() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("dem.tif"), b"").unwrap();
+    std::fs::write(dir.path().join("map.osm"), b"").unwrap();
+    let text =
+        r#"{ "region": { "bbox": [1.56, 42.50, 1.62, 42.55] }, "inputs": { "dem": ["dem.tif"], "osm": ["map.osm"] } }"#;
+    let cfg = write_config(dir.path(), "m.json", text);
+    let out = dir.path().join("nothing-here");
+    let o = landscaper(&["slice", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("report.json") && err.contains("build the model first"), "{err}");
+}

@@ -271,3 +271,15 @@ fn no_cache_runs_everything() {
     }
     assert_eq!(counts.a.load(Ordering::SeqCst), 2);
 }
+
+/// ARCHITECTURE.md draws the pipeline's DAG from the code: its `dot` block
+/// is what `landscaper stages configs/andorra.json --dot` prints.
+#[test]
+fn the_architecture_page_draws_the_dag_the_code_builds() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cfg = landscaper_model::Config::load(&root.join("configs/andorra.json")).expect("the example config");
+    let dot = landscaper::pipeline::Pipeline::new(&cfg).dag.dot();
+    let page = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
+    let block = page.split("```dot\n").nth(1).and_then(|b| b.split("```").next()).expect("a ```dot block");
+    assert_eq!(block, dot, "ARCHITECTURE.md's DAG is stale: paste `landscaper stages configs/andorra.json --dot`");
+}

@@ -16,18 +16,31 @@ fn the_estimate_follows_prusaslicer_on_the_demo() {
     let out = dir.path().join("demo");
     let o = landscaper(&["demo", "--out", out.to_str().unwrap(), "--no-cache", "-q"]);
     assert!(o.status.success(), "{}", common::stderr(&o));
+    // `landscaper slice` slices every session the report lists.
+    let config = out.join("input").join("demo.json");
+    let o = landscaper(&["slice", config.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    let table = String::from_utf8_lossy(&o.stdout);
+    println!("{table}");
     let report: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
-    let sessions: Vec<_> = report["sessions"]
+    let sliced: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("slicer.json")).unwrap()).unwrap();
+    let sessions = report["sessions"].as_array().unwrap();
+    let f = |v: &serde_json::Value| v.as_f64().unwrap();
+    let cmp: Vec<landscaper_pack::slicer::Comparison> = sliced["sessions"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|s| {
-            let f = |k: &str| s[k].as_f64().unwrap();
-            (out.join(s["file"].as_str().unwrap()), f("filament_g"), f("print_minutes"))
+        .map(|c| landscaper_pack::slicer::Comparison {
+            session: c["session"].as_str().unwrap().to_string(),
+            ours: (f(&c["ours"]["filament_g"]), f(&c["ours"]["print_minutes"])),
+            slicer: (f(&c["prusa_slicer"]["filament_g"]), f(&c["prusa_slicer"]["print_minutes"])),
         })
         .collect();
-    let p = landscaper_pack::PackParams::default();
-    let cmp = landscaper_pack::slicer::compare(&sessions, dir.path(), &p).expect("slice");
+    for (c, s) in cmp.iter().zip(sessions) {
+        assert_eq!((c.ours.0, c.ours.1), (f(&s["filament_g"]), f(&s["print_minutes"])), "{}", c.session);
+        assert!(table.contains(&c.session), "{table}");
+    }
+    assert!(table.contains("all sessions"), "{table}");
     let mut worst = (0.0f64, 0.0f64);
     for c in &cmp {
         println!("{c}");

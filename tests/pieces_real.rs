@@ -16,8 +16,8 @@ use geo_types::MultiPolygon;
 use landscaper::pipeline::{pack_params, Pipeline};
 use landscaper::report::Report;
 use landscaper::BuildOptions;
-use landscaper_design::seggrid::{Seg, SegGrid};
 use landscaper_design::{Designed, DesignedPiece, PieceKind};
+use landscaper_geom::{Seg, SegGrid};
 use landscaper_model::config::Bed;
 use landscaper_model::Config;
 use landscaper_pack::Packed;
@@ -61,7 +61,7 @@ impl Owned {
         scratch
             .iter()
             .filter(|&&i| self.owner[i as usize] != me)
-            .map(|&i| landscaper_design::seggrid::point_segment_distance(p, &self.grid.segs[i as usize]))
+            .map(|&i| landscaper_geom::point_segment_distance(p, &self.grid.segs[i as usize]))
             .fold(f64::INFINITY, f64::min)
     }
 }

@@ -9,7 +9,7 @@
 use serde::{de::DeserializeOwned, Serialize};
 
 /// Bumped whenever the byte format of [`encode`] changes.
-pub const CODEC_VERSION: u32 = 1;
+pub(crate) const CODEC_VERSION: u32 = 1;
 
 /// A value that could not be encoded or decoded.
 #[derive(Debug, thiserror::Error)]

@@ -1,8 +1,10 @@
-//! Landscaper's content-addressed store for stage outputs.
+//! Landscaper's content-addressed store for stage outputs: what lets a
+//! rebuild skip every stage whose inputs did not change (an engineering
+//! addition, not part of the paper's pipeline).
 //!
-//! * [`key`]: blake3 [`Key`]s over length-prefixed fields.
+//! * [`KeyBuilder`]: blake3 [`Key`]s over length-prefixed fields.
 //! * [`codec`]: the one module that turns values into bytes (bincode 2.0.1).
-//! * [`store`]: blobs on disk, checksummed, written atomically, safe to share
+//! * [`Store`]: blobs on disk, checksummed, written atomically, safe to share
 //!   between builds running at the same time.
 //! * [`tmp`]: temporary files named after their writer, and orphan sweeps.
 //!
@@ -15,9 +17,12 @@
 //! let landscaper_cache::Lookup::Hit(blob) = store.get("ingest", &key).unwrap() else { panic!() };
 //! assert_eq!(blob.payload, b"payload");
 //! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
 pub mod codec;
-pub mod key;
-pub mod store;
+mod key;
+mod store;
 pub mod tmp;
 
 pub use key::{hash_file, Key, KeyBuilder};

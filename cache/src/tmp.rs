@@ -8,10 +8,10 @@ use std::path::Path;
 use std::time::Duration;
 
 /// What every temporary file's name starts with.
-pub const PREFIX: &str = ".tmp-";
+pub(crate) const PREFIX: &str = ".tmp-";
 
 /// A temporary file older than this is an orphan whoever wrote it.
-pub const MAX_AGE: Duration = Duration::from_secs(3600);
+pub(crate) const MAX_AGE: Duration = Duration::from_secs(3600);
 
 /// The name prefix of this process's temporary files: `.tmp-<pid>-`.
 pub fn own_prefix() -> String {
@@ -32,7 +32,7 @@ fn alive(pid: u32) -> Option<bool> {
 /// Whether the file `name` with metadata `meta` is a temporary file nobody
 /// will finish: its writer is not running, or it is older than [`MAX_AGE`].
 /// This process's own files are never orphans.
-pub fn is_orphan(name: &str, meta: &fs::Metadata) -> bool {
+pub(crate) fn is_orphan(name: &str, meta: &fs::Metadata) -> bool {
     if !name.starts_with(PREFIX) || !meta.is_file() {
         return false;
     }

@@ -4,8 +4,10 @@
 
 use std::f64::consts::TAU;
 
+use landscaper_geom::{point_in_ring as inside, point_segment_distance};
+
 use super::osm::{OsmBuilder, Role};
-use super::terrain::{axis, cos, dist_polyline, dist_segment, hash, lake_point, sin, stream_line};
+use super::terrain::{axis, cos, dist_polyline, hash, lake_point, sin, stream_line};
 
 /// Width of the region in local metres (west to east): `REGION_BBOX`'s
 /// 0.0326° of longitude.
@@ -43,21 +45,11 @@ fn ellipse(cx: f64, cy: f64, a: f64, b: f64, n: usize, wobble: f64) -> Vec<[f64;
         .collect()
 }
 
-/// Whether `p` lies inside the ring (even-odd rule).
-fn inside(p: [f64; 2], ring: &[[f64; 2]]) -> bool {
-    let mut odd = false;
-    for (i, a) in ring.iter().enumerate() {
-        let b = ring[(i + 1) % ring.len()];
-        if (a[1] > p[1]) != (b[1] > p[1]) && p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]) {
-            odd = !odd;
-        }
-    }
-    odd
-}
-
 /// Distance from `p` to the ring's outline.
 fn dist_ring(p: [f64; 2], ring: &[[f64; 2]]) -> f64 {
-    (0..ring.len()).map(|i| dist_segment(p, ring[i], ring[(i + 1) % ring.len()])).fold(f64::INFINITY, f64::min)
+    (0..ring.len())
+        .map(|i| point_segment_distance(p, &[ring[i], ring[(i + 1) % ring.len()]]))
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// A ring from a southern and a northern edge, both running west to east.
@@ -77,19 +69,48 @@ struct Clear {
 
 /// Adds the whole map to `b`.
 pub(crate) fn build(b: &mut OsmBuilder) {
-    // Lines run from 50 m west of the region to 52 m east of it, with
-    // vertices every 50 m so that junctions fall on shared nodes.
-    let (w, e) = (-50.0, WIDTH + 52.0);
-    // Water: the river down the valley (flowing west), the lake and its outflow.
+    water(b);
+    let lines = transport(b);
+    woods(b);
+    let park = meadows(b);
+    village(b, lines, &park);
+}
+
+/// Lines run from 50 m west of the region to 52 m east of it, with
+/// vertices every 50 m so that junctions fall on shared nodes.
+const WEST: f64 = -50.0;
+/// See [`WEST`].
+const EAST: f64 = WIDTH + 52.0;
+
+/// Water: the river down the valley (flowing west), the lake and its outflow.
+fn water(b: &mut OsmBuilder) {
+    let (w, e) = (WEST, EAST);
     let river: Vec<[f64; 2]> = along(e, w, 50.0, axis);
     b.way(&river, &[("waterway", "river"), ("name", "Demo River")]);
     let lake: Vec<[f64; 2]> = (0..36).map(|k| lake_point(TAU * k as f64 / 36.0, 1.0)).collect();
     b.closed_way(&lake, &[("natural", "water"), ("water", "lake"), ("name", "Demo Lake")]);
     let stream = stream_line();
     b.way(&stream, &[("waterway", "stream")]);
+}
 
-    // Transport: the valley road, the village streets, a railway on the
-    // other bank, a forest track and a footpath up to the lake.
+/// The lines houses keep clear of, as [`transport`] drew them.
+struct Lines {
+    road: Vec<[f64; 2]>,
+    street: Vec<[f64; 2]>,
+    cross: Vec<Vec<[f64; 2]>>,
+    track: Vec<[f64; 2]>,
+    path: Vec<[f64; 2]>,
+}
+
+/// A point `dy` north of the river's axis at `x`.
+fn at(x: f64, dy: f64) -> [f64; 2] {
+    [x, axis(x) + dy]
+}
+
+/// Transport: the valley road, the village streets, a railway on the
+/// other bank, a forest track and a footpath up to the lake.
+fn transport(b: &mut OsmBuilder) -> Lines {
+    let (w, e) = (WEST, EAST);
     let road = along(w, e, 50.0, road_y);
     b.way(&road, &[("highway", "secondary"), ("name", "Valley Road"), ("ref", "D1")]);
     let street = along(950.0, 1500.0, 50.0, street_y);
@@ -103,7 +124,6 @@ pub(crate) fn build(b: &mut OsmBuilder) {
     }
     let rail = along(w, e, 50.0, |x| axis(x) - 70.0);
     b.way(&rail, &[("railway", "narrow_gauge"), ("gauge", "1000"), ("name", "Valley Railway")]);
-    let at = |x: f64, dy: f64| [x, axis(x) + dy];
     let track = vec![
         [1700.0, road_y(1700.0)],
         at(1760.0, 220.0),
@@ -122,9 +142,13 @@ pub(crate) fn build(b: &mut OsmBuilder) {
         lake_point(0.35, 1.15),
     ];
     b.way(&path, &[("highway", "path"), ("sac_scale", "hiking")]);
+    Lines { road, street, cross, track, path }
+}
 
-    // Forest on the northern wall: a multipolygon whose outer ring is two
-    // ways, with a clearing (itself a meadow) as its inner ring.
+/// Forest on the northern wall: a multipolygon whose outer ring is two
+/// ways, with a clearing (itself a meadow) as its inner ring; woods on the
+/// southern wall, running off the region's south-east.
+fn woods(b: &mut OsmBuilder) {
     let lower = along(-60.0, 1900.0, 40.0, |x| axis(x) + 330.0 + 15.0 * sin(x / 170.0));
     let upper = along(1900.0, -60.0, 40.0, |x| axis(x) + 720.0 + 20.0 * sin(x / 210.0 + 1.0));
     let mut upper_way = vec![*lower.last().unwrap()];
@@ -138,13 +162,16 @@ pub(crate) fn build(b: &mut OsmBuilder) {
         vec![(w1, Role::Outer), (w2, Role::Outer), (w3, Role::Inner)],
         &[("landuse", "forest"), ("leaf_type", "needleleaved"), ("name", "North Wood")],
     );
-    // Woods on the southern wall, running off the region's south-east.
+    let e = EAST;
     let mut wood = along(1300.0, e, 50.0, |x| axis(x) - 260.0 - 20.0 * sin(x / 150.0));
     wood.extend([[e, -40.0], [1420.0, -40.0]]);
     b.closed_way(&wood, &[("natural", "wood")]);
+}
 
-    // Meadows: on the floor south of the railway, north-east of the village
-    // and around the lake; a park in the village.
+/// Meadows: on the floor south of the railway, north-east of the village
+/// and around the lake; a park in the village (returned).
+fn meadows(b: &mut OsmBuilder) -> Vec<[f64; 2]> {
+    let e = EAST;
     let floor_meadow =
         band(along(200.0, 1400.0, 50.0, |x| axis(x) - 180.0), along(200.0, 1400.0, 50.0, |x| axis(x) - 85.0));
     b.closed_way(&floor_meadow, &[("landuse", "meadow")]);
@@ -154,19 +181,23 @@ pub(crate) fn build(b: &mut OsmBuilder) {
     b.closed_way(&alp, &[("landuse", "meadow"), ("meadow", "pasture")]);
     let park = vec![at(1270.0, 140.0), at(1330.0, 140.0), at(1330.0, 190.0), at(1270.0, 190.0)];
     b.closed_way(&park, &[("leisure", "park"), ("name", "Village Green")]);
+    park
+}
 
-    // The village.
+/// The village: its residential area and its houses, clear of `lines` and
+/// the `park`.
+fn village(b: &mut OsmBuilder, lines: Lines, park: &[[f64; 2]]) {
     let village =
         band(along(930.0, 1560.0, 50.0, |x| axis(x) + 100.0), along(930.0, 1560.0, 50.0, |x| axis(x) + 290.0));
     b.closed_way(&village, &[("landuse", "residential"), ("name", "Demo Village")]);
     let mut clear = vec![
-        Clear { line: road.clone(), half_width: 5.0 },
-        Clear { line: street.clone(), half_width: 3.0 },
-        Clear { line: track, half_width: 2.5 },
-        Clear { line: path, half_width: 2.5 },
+        Clear { line: lines.road, half_width: 5.0 },
+        Clear { line: lines.street, half_width: 3.0 },
+        Clear { line: lines.track, half_width: 2.5 },
+        Clear { line: lines.path, half_width: 2.5 },
     ];
-    clear.extend(cross.into_iter().map(|line| Clear { line, half_width: 3.0 }));
-    let buildings = houses(&village, &park, &clear);
+    clear.extend(lines.cross.into_iter().map(|line| Clear { line, half_width: 3.0 }));
+    let buildings = houses(&village, park, &clear);
     for (k, h) in buildings.iter().enumerate() {
         let levels = ["1", "2", "2", "3"][(k * 7) % 4];
         let kind = if k % 6 == 5 { "yes" } else { "house" };

@@ -135,18 +135,9 @@ pub(crate) fn lake_point(theta: f64, e: f64) -> [f64; 2] {
     [cx + r * c, cy + r * s]
 }
 
-/// Distance from `p` to the segment `a`–`b`.
-pub(crate) fn dist_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 == 0.0 { 0.0 } else { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0) };
-    let (ex, ey) = (p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
-    (ex * ex + ey * ey).sqrt()
-}
-
 /// Distance from `p` to a polyline.
 pub(crate) fn dist_polyline(p: [f64; 2], line: &[[f64; 2]]) -> f64 {
-    line.windows(2).map(|w| dist_segment(p, w[0], w[1])).fold(f64::INFINITY, f64::min)
+    line.windows(2).map(|w| landscaper_geom::point_segment_distance(p, &[w[0], w[1]])).fold(f64::INFINITY, f64::min)
 }
 
 /// The elevation in metres at local coordinates (x east, y north, metres

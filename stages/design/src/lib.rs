@@ -17,36 +17,27 @@
 //! * [`check`]: the project's mesh checker, run on every output piece.
 //! * [`stl`] and [`threemf`]: the output formats.
 
-pub mod beds;
-pub mod check;
-pub mod cut;
-pub mod engrave;
-pub mod font;
-pub mod footprint;
-pub mod measure;
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod base;
+mod codes;
+mod kernel;
 pub mod offset;
 mod piece;
-mod pinch;
-pub mod planar;
-pub mod seggrid;
-pub mod shell;
-pub mod solid;
-pub mod stage;
-pub mod stepped;
+mod shell;
+mod stage;
 pub mod stl;
 pub mod threemf;
-pub mod tin;
-pub mod types;
-pub mod weld;
+mod types;
 
-pub use beds::{Bed, Beds};
-pub use check::{check, MeshReport};
-pub use measure::{measure, sections, Measures, Section, SUPPORT_ANGLE_DEG};
+pub use codes::LabelParams;
+pub use kernel::{
+    bad_edges, check, extrude, measure, sections, solid, ExtrudeOptions, Flat, Measures, MeshReport, Offset, Section,
+    Solid, Surface, TinSurface, SUPPORT_ANGLE_DEG,
+};
 pub use shell::PillarParams;
-pub use solid::{extrude, ExtrudeOptions, Flat, Offset, Solid, Surface};
 pub use stage::{design, VERSION};
-pub use stepped::{extrude_base, extrude_stepped, Under};
-pub use tin::TinSurface;
 pub use types::{
     DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, Lying, PieceKind, Replaced, SkippedPiece,
     PILLAR_LAYER,

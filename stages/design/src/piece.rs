@@ -7,14 +7,15 @@ use geo::Area;
 use geo_types::{MultiPolygon, Polygon};
 use landscaper_segment::Piece;
 
-use crate::beds::Beds;
-use crate::engrave::{place, Label, LabelParams};
-use crate::measure::measure;
+use crate::base::extrude_stepped_labelled;
+use crate::base::Beds;
+use crate::codes::extrude_with_pockets;
+use crate::codes::{place, Label, LabelParams};
+use crate::kernel::measure::measure;
+use crate::kernel::solid::{ExtrudeOptions, Offset, Solid};
+use crate::kernel::tin::TinSurface;
 use crate::offset::shrink;
 use crate::shell::ShellJob;
-use crate::solid::{extrude_with_pockets, ExtrudeOptions, Offset, Solid};
-use crate::stepped::extrude_stepped_labelled;
-use crate::tin::TinSurface;
 use crate::types::{DesignParams, DesignedPiece, LayerStyle, Lying, PieceKind, Replaced, SkippedPiece, PILLAR_LAYER};
 use crate::DesignError;
 
@@ -270,14 +271,14 @@ pub(crate) struct Built {
 /// rounds to what it stores, and checks exactly that: the solid, the
 /// checker's report, and the mesh problem if there is one.
 fn finish(solid: Solid) -> (Solid, crate::MeshReport, Option<String>) {
-    let mut solid = crate::weld::weld(&solid, crate::weld::WELD_MM);
+    let mut solid = crate::kernel::weld::weld(&solid, crate::kernel::weld::WELD_MM);
     for v in &mut solid.vertices {
         *v = v.map(|c| c as f32 as f64);
     }
-    let r = crate::check::check(&solid);
+    let r = crate::kernel::check::check(&solid);
     let closed = r.boundary_edges + r.non_manifold_edges + r.inconsistent_edges + r.degenerate_triangles == 0;
     let problem = (!closed).then(|| {
-        for (a, b, n) in crate::check::bad_edges(&solid).into_iter().take(8) {
+        for (a, b, n) in crate::kernel::check::bad_edges(&solid).into_iter().take(8) {
             tracing::debug!(
                 "bad edge ({:.4}, {:.4}, {:.4}) – ({:.4}, {:.4}, {:.4}), {n} triangles",
                 a[0],

@@ -2,7 +2,7 @@
 //! top is printed as a shell a fraction of a millimetre thick under its
 //! deepest bed, carried by square pillars standing on the table.
 //!
-//! The shell is a base solid ([`crate::stepped::extrude_base`]) whose
+//! The shell is a base solid ([`crate::base::stepped::extrude_base`]) whose
 //! underside is the terrain lowered by the deepest indent plus the shell
 //! thickness. Under each pillar the underside carries a *boss*: a square
 //! ring hanging down by the socket depth, its hole the socket the pillar's
@@ -17,20 +17,14 @@
 //! room for fewer than three pillars (not all in a line) tries half and a
 //! quarter of the spacing, and stays solid if that fails too.
 
-use std::collections::HashMap;
-
 use geo::{Area, BoundingRect, Contains, ConvexHull};
 use geo_types::{Coord, LineString, MultiPoint, MultiPolygon, Point, Polygon};
 use serde::{Deserialize, Serialize};
 
-use crate::beds::Beds;
-use crate::engrave::{outline_segments, place, Bottom, LabelParams};
-use crate::planar::Planar;
-use crate::seggrid::Seg;
-use crate::solid::{extrude, ExtrudeOptions, Flat, Offset, Solid, Surface};
-use crate::stepped::{extrude_base, Under};
-use crate::tin::TinSurface;
-use crate::DesignError;
+use crate::base::{extrude_base, Beds, Boss, Under};
+use crate::codes::{place, LabelParams};
+use crate::kernel::solid::{extrude, ExtrudeOptions, Flat, Offset, Solid};
+use crate::kernel::tin::TinSurface;
 
 /// How shells and pillars are built.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -73,89 +67,9 @@ impl Default for PillarParams {
     }
 }
 
-/// A part of a shell's underside lowered by `depth_mm`: `area` less `minus`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Boss {
-    /// Where the underside is lowered (model mm).
-    pub area: MultiPolygon<f64>,
-    /// Holes in it (a socket, the letters of a code).
-    pub minus: MultiPolygon<f64>,
-    /// How far it hangs below the underside (mm).
-    pub depth_mm: f64,
-}
-
-/// The outline segments of every boss (constraints of the triangulation).
-pub(crate) fn outlines(bosses: &[Boss]) -> Vec<Seg> {
-    bosses.iter().flat_map(|b| outline_segments(&b.area).into_iter().chain(outline_segments(&b.minus))).collect()
-}
-
-/// A shell's underside over the triangulation `fine` (boundary edges
-/// `walls`, directed edge → triangle `owner`): `surface` lowered by the
-/// boss each triangle's centroid lies in, with vertical walls where two
-/// triangles of different bosses meet. Each vertex has one copy per boss
-/// around it; bosses never touch each other or the boundary, so at most two
-/// meet at a vertex and every vertical edge has exactly two walls.
-pub(crate) fn underside(
-    fine: &Planar,
-    walls: &[(u32, u32)],
-    owner: &HashMap<(u32, u32), usize>,
-    surface: &dyn Surface,
-    bosses: &[Boss],
-) -> Result<Bottom, DesignError> {
-    let boxes: Vec<_> = bosses.iter().map(|b| b.area.bounding_rect()).collect();
-    let region: Vec<usize> = fine
-        .triangles
-        .iter()
-        .map(|t| {
-            let p = t.map(|v| fine.points[v as usize]);
-            let c = Point::new((p[0][0] + p[1][0] + p[2][0]) / 3.0, (p[0][1] + p[1][1] + p[2][1]) / 3.0);
-            bosses
-                .iter()
-                .zip(&boxes)
-                .position(|(b, r)| r.is_some_and(|r| r.contains(&c)) && b.area.contains(&c) && !b.minus.contains(&c))
-                .map_or(0, |k| k + 1)
-        })
-        .collect();
-    if walls.iter().any(|e| region[owner[e]] != 0) {
-        return Err(DesignError::BadParams("a pillar socket or code plate reaches the piece's edge".into()));
-    }
-    let depth = |r: usize| if r == 0 { 0.0 } else { bosses[r - 1].depth_mm };
-    let mut vertices: Vec<[f64; 3]> = Vec::new();
-    let mut copy: HashMap<(u32, usize), u32> = HashMap::new();
-    let mut at = |v: u32, r: usize, vertices: &mut Vec<[f64; 3]>| {
-        *copy.entry((v, r)).or_insert_with(|| {
-            let p = fine.points[v as usize];
-            vertices.push([p[0], p[1], surface.height(p[0], p[1]) - depth(r)]);
-            vertices.len() as u32 - 1
-        })
-    };
-    let mut triangles = Vec::with_capacity(fine.triangles.len() + 64);
-    for (ti, t) in fine.triangles.iter().enumerate() {
-        let r = region[ti];
-        let c = t.map(|v| at(v, r, &mut vertices));
-        triangles.push([c[0], c[2], c[1]]);
-        for k in 0..3 {
-            let (a, b) = (t[k], t[(k + 1) % 3]);
-            let Some(&t2) = owner.get(&(b, a)) else { continue };
-            let r2 = region[t2];
-            if r2 != r && a < b {
-                // Between a -> b (this triangle on its left) and the other side.
-                let (a1, b1) = (at(a, r, &mut vertices), at(b, r, &mut vertices));
-                let (a2, b2) = (at(a, r2, &mut vertices), at(b, r2, &mut vertices));
-                triangles.push([a1, b1, b2]);
-                triangles.push([a1, b2, a2]);
-            }
-        }
-    }
-    let mut rim: Vec<(u32, u32)> = walls.iter().map(|&(a, _)| (a, at(a, 0, &mut vertices))).collect();
-    rim.sort_unstable();
-    rim.dedup();
-    Ok(Bottom { vertices, triangles, rim })
-}
-
 /// An axis-aligned square of half-side `h` about `c`, counter-clockwise.
 fn square(c: [f64; 2], h: f64) -> Polygon<f64> {
-    let s = crate::footprint::snap2;
+    let s = crate::kernel::footprint::snap2;
     let pts = [[-h, -h], [h, -h], [h, h], [-h, h], [-h, -h]].map(|d| {
         let p = s([c[0] + d[0], c[1] + d[1]]);
         Coord { x: p[0], y: p[1] }
@@ -224,12 +138,15 @@ pub(crate) struct ShellJob<'a> {
     pub side_mm: f64,
 }
 
+/// A pillar: its footprint and its solid.
+pub(crate) type Pillar = (Polygon<f64>, Solid);
+
 /// One shell island and its pillars (footprint, solid), in lattice order.
 pub(crate) struct Shelled {
     /// The shell.
     pub shell: Solid,
     /// The pillars.
-    pub pillars: Vec<(Polygon<f64>, Solid)>,
+    pub pillars: Vec<Pillar>,
 }
 
 /// The code plate under `letters`: their convex hull grown by `grow` mm.
@@ -248,7 +165,7 @@ fn plate(letters: &MultiPolygon<f64>, grow: f64) -> Polygon<f64> {
         .0
         .iter()
         .map(|c| {
-            let p = crate::footprint::snap2([c.x, c.y]);
+            let p = crate::kernel::footprint::snap2([c.x, c.y]);
             Coord { x: p[0], y: p[1] }
         })
         .collect();
@@ -265,19 +182,12 @@ pub(crate) fn build(
     job: &ShellJob,
     label: Option<(&str, &LabelParams)>,
 ) -> Result<(Shelled, Option<f64>), (bool, String)> {
-    let other = |why: String| (false, why);
     let p = job.params;
     // (never thinner than anything may be)
     let under_mm = job.max_indent_mm + p.shell_mm.max(job.min_thickness_mm);
     let lowest = job.tin.lowest_in(poly) - under_mm;
     if lowest < job.floor_mm {
-        return Err((
-            true,
-            format!(
-                "the shell would reach down to {lowest:.1} mm, below the {:.1} mm a shell needs under it",
-                job.floor_mm
-            ),
-        ));
+        return Err(too_low(lowest, job));
     }
     let half = job.side_mm / 2.0 + job.fit_offset_mm / 2.0 + p.wall_mm;
     // A socket hangs down from the underside: only where it stays above the floor.
@@ -292,13 +202,59 @@ pub(crate) fn build(
             job.floor_mm
         )));
     }
+    let under_tin = Offset(job.tin, -under_mm);
+    let (shell, lo, code) = shell_with_code(poly, job, &under_tin, &centres, half, label)?;
+    let hi = shell.vertices.iter().map(|v| v[2]).fold(f64::NEG_INFINITY, f64::max);
+    if lo < job.floor_mm {
+        return Err(too_low(lo, job));
+    }
+    if hi - lo > job.max_height_mm {
+        return Err(other(format!(
+            "the shell alone is {:.1} mm tall, more than the printer's {} mm",
+            hi - lo,
+            job.max_height_mm
+        )));
+    }
+    let pillars = pillars(&centres, &under_tin, job)?;
+    Ok((Shelled { shell, pillars }, code))
+}
+
+/// Why a shell cannot be built that does not say it would be too low.
+fn other(why: String) -> (bool, String) {
+    (false, why)
+}
+
+/// The error for a shell reaching down to `lowest` mm, below the floor.
+fn too_low(lowest: f64, job: &ShellJob) -> (bool, String) {
+    (
+        true,
+        format!(
+            "the shell would reach down to {lowest:.1} mm, below the {:.1} mm a shell needs under it",
+            job.floor_mm
+        ),
+    )
+}
+
+/// The shell over `under_tin` with a socket boss of half-side `half` at
+/// every pillar centre and the code `label` on a plate between them where
+/// it fits: the shell, its lowest point, and the code's letter height if it
+/// is on. The code is a nicety: if its plate spoils the shell (or hangs too
+/// low), it is left off.
+fn shell_with_code(
+    poly: &Polygon<f64>,
+    job: &ShellJob,
+    under_tin: &Offset,
+    centres: &[[f64; 2]],
+    half: f64,
+    label: Option<(&str, &LabelParams)>,
+) -> Result<(Solid, f64, Option<f64>), (bool, String)> {
     // The code goes between the sockets: place it in the footprint with them
     // as holes (half the margin round each, so no two holes overlap). The
     // plate grows the letters by at most half the label margin (√2 of that
     // diagonally), so it stays inside the room.
     let code = label.and_then(|(code, lp)| {
         let mut room = poly.clone();
-        for &c in &centres {
+        for &c in centres {
             room.interiors_push(square(c, half + MARGIN_MM / 2.0).exterior().clone());
         }
         let grow = lp.stroke_mm.min(lp.margin_mm / 2.0);
@@ -310,21 +266,19 @@ pub(crate) fn build(
         .map(|&c| Boss {
             area: MultiPolygon(vec![square(c, half)]),
             minus: MultiPolygon(vec![square(c, socket)]),
-            depth_mm: p.socket_depth_mm,
+            depth_mm: job.params.socket_depth_mm,
         })
         .collect();
     if let Some((pl, l, depth)) = &code {
         bosses.push(Boss { area: MultiPolygon(vec![pl.clone()]), minus: l.letters.clone(), depth_mm: *depth });
     }
-    let under_tin = Offset(job.tin, -under_mm);
     let shell_with = |bosses: &[Boss]| {
         let (shell, _) =
-            extrude_base(poly, job.tin, job.beds, job.min_thickness_mm, Under::Shell { surface: &under_tin, bosses })
+            extrude_base(poly, job.tin, job.beds, job.min_thickness_mm, Under::Shell { surface: under_tin, bosses })
                 .map_err(|e| other(format!("the shell cannot be built: {e}")))?;
         let lo = shell.vertices.iter().map(|v| v[2]).fold(f64::INFINITY, f64::min);
         Ok((shell, lo))
     };
-    // The code is a nicety: if its plate spoils the shell (or hangs too low), leave it off.
     let mut code = code;
     let mut built = shell_with(&bosses);
     if code.is_some() && !matches!(&built, Ok((_, lo)) if *lo >= job.floor_mm) {
@@ -333,28 +287,18 @@ pub(crate) fn build(
         built = shell_with(&bosses);
     }
     let (shell, lo) = built?;
-    let hi = shell.vertices.iter().map(|v| v[2]).fold(f64::NEG_INFINITY, f64::max);
-    if lo < job.floor_mm {
-        return Err((
-            true,
-            format!(
-                "the shell would reach down to {lo:.1} mm, below the {:.1} mm a shell needs under it",
-                job.floor_mm
-            ),
-        ));
-    }
-    if hi - lo > job.max_height_mm {
-        return Err(other(format!(
-            "the shell alone is {:.1} mm tall, more than the printer's {} mm",
-            hi - lo,
-            job.max_height_mm
-        )));
-    }
+    Ok((shell, lo, code.map(|(_, l, _)| l.height_mm)))
+}
+
+/// The pillars at `centres`: square prisms from the table up to the
+/// shell's underside `under_tin`. Errors if one is too long to print lying
+/// down.
+fn pillars(centres: &[[f64; 2]], under_tin: &Offset, job: &ShellJob) -> Result<Vec<Pillar>, (bool, String)> {
     let opts = ExtrudeOptions { min_thickness_mm: job.min_thickness_mm };
     let mut pillars = Vec::with_capacity(centres.len());
-    for &c in &centres {
+    for &c in centres {
         let foot = square(c, job.side_mm / 2.0);
-        let s = extrude(&foot, &under_tin, &Flat(0.0), &opts)
+        let s = extrude(&foot, under_tin, &Flat(0.0), &opts)
             .map_err(|e| other(format!("a pillar cannot be built: {e}")))?;
         let top = s.vertices.iter().map(|v| v[2]).fold(0.0, f64::max);
         if top.hypot(job.side_mm) > job.max_length_mm {
@@ -365,5 +309,5 @@ pub(crate) fn build(
         }
         pillars.push((foot, s));
     }
-    Ok((Shelled { shell, pillars }, code.map(|(_, l, _)| l.height_mm)))
+    Ok(pillars)
 }

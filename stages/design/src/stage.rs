@@ -8,10 +8,10 @@ use landscaper_segment::{Piece, SegmentOutput};
 use landscaper_triangulate::Triangulated;
 use rayon::prelude::*;
 
-use crate::beds::{Bed, Beds};
+use crate::base::{Bed, Beds};
+use crate::kernel::tin::TinSurface;
 use crate::offset::{base_footprint, layer_footprint};
 use crate::piece::{build, Built, Ctx};
-use crate::tin::TinSurface;
 use crate::types::{DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, PieceKind, SkippedPiece};
 use crate::DesignError;
 
@@ -219,7 +219,7 @@ fn count(summary: &mut DesignSummary, d: &DesignedPiece, problem: Option<String>
     *summary.volume_per_material.entry(d.material.clone()).or_default() += d.volume_mm3;
     let size_mm = match &d.lying {
         Some(l) => {
-            let r = crate::check::check(&l.solid);
+            let r = crate::kernel::check::check(&l.solid);
             [0, 1, 2].map(|k| r.bbox[1][k] - r.bbox[0][k])
         }
         None => d.size_mm,

@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use crate::solid::Solid;
+use crate::kernel::solid::Solid;
 
 /// The binary STL of `s` (mm, f32), normals from the triangle winding. The
 /// 80-byte header holds `name` (never starting with "solid", which some

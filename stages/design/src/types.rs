@@ -6,10 +6,10 @@ use std::collections::BTreeMap;
 use geo_types::MultiPolygon;
 use serde::{Deserialize, Serialize};
 
-use crate::engrave::LabelParams;
-use crate::measure::Measures;
+use crate::codes::LabelParams;
+use crate::kernel::measure::Measures;
+use crate::kernel::solid::Solid;
 use crate::shell::PillarParams;
-use crate::solid::Solid;
 
 /// How one layer is printed and built.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -7,8 +7,8 @@ mod common;
 use common::world::{params, world};
 use geo::{Area, BooleanOps, BoundingRect};
 use geo_types::MultiPolygon;
-use landscaper_design::seggrid::{Seg, SegGrid};
 use landscaper_design::{check, design, DesignError, DesignParams, Designed};
+use landscaper_geom::{Seg, SegGrid};
 use landscaper_model::NoProgress;
 
 fn segs(m: &MultiPolygon<f64>) -> Vec<Seg> {
@@ -437,11 +437,7 @@ fn codes_are_engraved_into_the_bottoms_and_take_their_volume() {
         engraved += 1;
         // The pocket: its letters' area times the depth (at most 0.6 mm for the base, less for thin layers).
         let taken = b.volume_mm3 - a.volume_mm3;
-        assert!(
-            taken > 0.0 && taken <= depth * h * landscaper_design::font::text_width(&a.code, h),
-            "{}: {taken}",
-            a.code
-        );
+        assert!(taken > 0.0 && taken <= depth * h * landscaper_geom::text_width(&a.code, h), "{}: {taken}", a.code);
         // The lowest points are still the bottom (z = 0 for the base): the code is cut in, not added.
         assert_eq!(a.size_mm[2], b.size_mm[2], "{}", a.code);
     }

@@ -11,17 +11,22 @@ use geo_types::{Coord, LineString, MultiPolygon, Polygon};
 use landscaper_model::{Feature, FeatureKind, Frame, ProgressSink, SourceRef, TagRule};
 use rayon::prelude::*;
 
+use crate::error::IngestError;
 use crate::osm::{self, ObjKind, OsmGeometry, OsmObject, ReadOptions};
+use crate::output::ClassSummary;
+use crate::params::{ClassSelect, IngestParams};
 use crate::proj::Crs;
-use crate::stage::{ClassSummary, IngestError, IngestParams};
 
 /// Objects, reader counts, reader issues.
 pub(crate) type OsmRead = (Vec<OsmObject>, BTreeMap<String, u64>, BTreeMap<String, u64>);
 
+/// The include and exclude rules of one class.
+type Rules = (Vec<TagRule>, Vec<TagRule>);
+
 /// Reads every OSM file of the config with the classes' tag filter.
 pub(crate) fn read_osm(p: &IngestParams, progress: &dyn ProgressSink) -> Result<OsmRead, IngestError> {
-    let rules: Vec<(Vec<TagRule>, Vec<TagRule>)> =
-        p.classes.iter().map(|c| (parse_rules(&c.tags), parse_rules(&c.exclude))).collect();
+    let rules: Vec<Rules> =
+        p.classes.iter().map(|c| (TagRule::parse_all(&c.tags), TagRule::parse_all(&c.exclude))).collect();
     let wanted = |tags: &[(&str, &str)]| rules.iter().any(|(inc, exc)| selects(inc, exc, tags));
     let b = ring_bbox(&p.region);
     let opts = ReadOptions { bbox: b, wanted: &wanted, points: false };
@@ -60,10 +65,6 @@ pub(crate) fn read_osm(p: &IngestParams, progress: &dyn ProgressSink) -> Result<
     Ok((objects.into_values().collect(), counts, issues))
 }
 
-fn parse_rules(rules: &[String]) -> Vec<TagRule> {
-    rules.iter().filter_map(|r| TagRule::parse(r).ok()).collect()
-}
-
 fn selects(inc: &[TagRule], exc: &[TagRule], tags: &[(&str, &str)]) -> bool {
     inc.iter().any(|r| r.matches(tags.iter().copied())) && !exc.iter().any(|r| r.matches(tags.iter().copied()))
 }
@@ -94,11 +95,49 @@ pub(crate) fn classify(
     region: &Polygon<f64>,
     progress: &dyn ProgressSink,
 ) -> (Vec<Feature>, BTreeMap<String, ClassSummary>) {
-    let rules: Vec<_> = p.classes.iter().map(|c| (parse_rules(&c.tags), parse_rules(&c.exclude))).collect();
+    let rules: Vec<Rules> =
+        p.classes.iter().map(|c| (TagRule::parse_all(&c.tags), TagRule::parse_all(&c.exclude))).collect();
     let region_mp = MultiPolygon(vec![region.clone()]);
     let mut summaries: BTreeMap<String, ClassSummary> =
         p.classes.iter().map(|c| (c.name.clone(), ClassSummary::default())).collect();
-    // Objects per class, in OSM id order.
+    let members = sort_into_classes(p, objects, &rules, &mut summaries, progress);
+    let to_model = |c: Coord<f64>| {
+        let (x, y) = crs.from_lonlat(c.x, c.y);
+        let [x, y] = frame.to_model(x, y);
+        Coord { x, y }
+    };
+    let results: Vec<(Vec<Feature>, ClassSummary)> = p
+        .classes
+        .par_iter()
+        .zip(members.par_iter())
+        .enumerate()
+        .map(|(ci, (c, objs))| match c.kind {
+            FeatureKind::Area | FeatureKind::Building => area_features(ci, c, objs, &to_model, &region_mp),
+            FeatureKind::Path => path_features(ci, c, objs, &rules[ci].0, &to_model, frame, &region_mp),
+        })
+        .collect();
+    let mut features = Vec::new();
+    for ((out, mut s), c) in results.into_iter().zip(&p.classes) {
+        features.extend(out);
+        let pre = summaries.remove(&c.name).unwrap_or_default();
+        for (k, v) in pre.skipped {
+            *s.skipped.entry(k).or_insert(0) += v;
+        }
+        summaries.insert(c.name.clone(), s);
+    }
+    (features, summaries)
+}
+
+/// The objects of each class, in OSM id order: each object goes to the
+/// first class that selects it (and to later `shared` ones); an object of
+/// the wrong geometry for a class is counted in its summary as skipped.
+fn sort_into_classes<'o>(
+    p: &IngestParams,
+    objects: &'o [OsmObject],
+    rules: &[Rules],
+    summaries: &mut BTreeMap<String, ClassSummary>,
+    progress: &dyn ProgressSink,
+) -> Vec<Vec<&'o OsmObject>> {
     let mut members: Vec<Vec<&OsmObject>> = vec![Vec::new(); p.classes.len()];
     for o in objects {
         let tags: Vec<(&str, &str)> = o.tags.iter().map(|(k, v)| (k.as_str(), v.as_str())).collect();
@@ -125,99 +164,98 @@ pub(crate) fn classify(
         }
         progress.inc(1);
     }
-    let to_model = |c: Coord<f64>| {
-        let (x, y) = crs.from_lonlat(c.x, c.y);
-        let [x, y] = frame.to_model(x, y);
-        Coord { x, y }
-    };
-    let results: Vec<(Vec<Feature>, ClassSummary)> = p
-        .classes
-        .par_iter()
-        .zip(members.par_iter())
-        .enumerate()
-        .map(|(ci, (c, objs))| {
-            let mut s = ClassSummary::default();
-            let mut out = Vec::new();
-            match c.kind {
-                FeatureKind::Area | FeatureKind::Building => {
-                    for o in objs {
-                        let OsmGeometry::Area(mp) = &o.geometry else {
-                            continue;
-                        };
-                        let mp = map_mp(mp, &to_model);
-                        let clipped = mp.intersection(&region_mp).orient(geo::orient::Direction::Default);
-                        let a = clipped.unsigned_area();
-                        if clipped.0.is_empty() {
-                            *s.skipped.entry("outside the region".into()).or_insert(0) += 1;
-                            continue;
-                        }
-                        if a < c.min_area_mm2 {
-                            *s.skipped.entry("smaller than min_area_mm2".into()).or_insert(0) += 1;
-                            continue;
-                        }
-                        let clipped = printable_width(clipped, c, &region_mp, &mut s);
-                        let a = clipped.unsigned_area();
-                        let attrs = KEPT_ATTRS
-                            .iter()
-                            .filter(|_| c.kind == FeatureKind::Building)
-                            .filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string())))
-                            .collect();
-                        s.areas += 1;
-                        s.sources += 1;
-                        s.area_mm2 += a;
-                        out.push(Feature { class: ci as u16, area: clipped, sources: vec![source(o)], attrs });
-                    }
-                }
-                FeatureKind::Path => {
-                    let key = rules[ci].0.first().map(|r| r.key.clone()).unwrap_or_default();
-                    let mut pieces = Vec::new();
-                    let mut sources = Vec::new();
-                    for o in objs {
-                        let OsmGeometry::Line(ls) = &o.geometry else {
-                            continue;
-                        };
-                        let ls = LineString::new(ls.coords().map(|c| to_model(*c)).collect());
-                        let width_m = o.tag(&key).and_then(|v| c.widths_m.get(v)).copied().unwrap_or(c.width_m);
-                        let w = frame.mm(width_m).max(c.min_outline_mm);
-                        let style = geo::algorithm::buffer::BufferStyle::new(w / 2.0)
-                            .line_join(geo::algorithm::buffer::LineJoin::Round(ARC_STEP_RAD))
-                            .line_cap(geo::algorithm::buffer::LineCap::Round(ARC_STEP_RAD));
-                        let b = ls.buffer_with_style(style);
-                        if b.0.is_empty() {
-                            *s.skipped.entry("degenerate line".into()).or_insert(0) += 1;
-                            continue;
-                        }
-                        pieces.extend(b.0);
-                        sources.push(source(o));
-                    }
-                    if !pieces.is_empty() {
-                        let union = geo::unary_union(pieces.iter());
-                        let clipped = union.intersection(&region_mp).orient(geo::orient::Direction::Default);
-                        let a = clipped.unsigned_area();
-                        if !clipped.0.is_empty() && a > 0.0 {
-                            s.areas = clipped.0.len() as u64;
-                            s.sources = sources.len() as u64;
-                            s.area_mm2 = a;
-                            out.push(Feature { class: ci as u16, area: clipped, sources, attrs: BTreeMap::new() });
-                        } else {
-                            *s.skipped.entry("outside the region".into()).or_insert(0) += sources.len() as u64;
-                        }
-                    }
-                }
-            }
-            (out, s)
-        })
-        .collect();
-    let mut features = Vec::new();
-    for ((out, mut s), c) in results.into_iter().zip(&p.classes) {
-        features.extend(out);
-        let pre = summaries.remove(&c.name).unwrap_or_default();
-        for (k, v) in pre.skipped {
-            *s.skipped.entry(k).or_insert(0) += v;
+    members
+}
+
+/// One feature per area object of class `ci`, clipped to the region and
+/// made printable; too small or outside, it is counted as skipped.
+fn area_features(
+    ci: usize,
+    c: &ClassSelect,
+    objs: &[&OsmObject],
+    to_model: &(impl Fn(Coord<f64>) -> Coord<f64> + Sync),
+    region_mp: &MultiPolygon<f64>,
+) -> (Vec<Feature>, ClassSummary) {
+    let mut s = ClassSummary::default();
+    let mut out = Vec::new();
+    for o in objs {
+        let OsmGeometry::Area(mp) = &o.geometry else {
+            continue;
+        };
+        let mp = map_mp(mp, to_model);
+        let clipped = mp.intersection(region_mp).orient(geo::orient::Direction::Default);
+        let a = clipped.unsigned_area();
+        if clipped.0.is_empty() {
+            *s.skipped.entry("outside the region".into()).or_insert(0) += 1;
+            continue;
         }
-        summaries.insert(c.name.clone(), s);
+        if a < c.min_area_mm2 {
+            *s.skipped.entry("smaller than min_area_mm2".into()).or_insert(0) += 1;
+            continue;
+        }
+        let clipped = printable_width(clipped, c, region_mp, &mut s);
+        let a = clipped.unsigned_area();
+        let attrs = KEPT_ATTRS
+            .iter()
+            .filter(|_| c.kind == FeatureKind::Building)
+            .filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string())))
+            .collect();
+        s.areas += 1;
+        s.sources += 1;
+        s.area_mm2 += a;
+        out.push(Feature { class: ci as u16, area: clipped, sources: vec![source(o)], attrs });
     }
-    (features, summaries)
+    (out, s)
+}
+
+/// The lines of path class `ci` (selected by `include`) buffered to their
+/// width, unioned and clipped to the region: at most one feature.
+fn path_features(
+    ci: usize,
+    c: &ClassSelect,
+    objs: &[&OsmObject],
+    include: &[TagRule],
+    to_model: &(impl Fn(Coord<f64>) -> Coord<f64> + Sync),
+    frame: &Frame,
+    region_mp: &MultiPolygon<f64>,
+) -> (Vec<Feature>, ClassSummary) {
+    let mut s = ClassSummary::default();
+    let mut out = Vec::new();
+    let key = include.first().map(|r| r.key.clone()).unwrap_or_default();
+    let mut pieces = Vec::new();
+    let mut sources = Vec::new();
+    for o in objs {
+        let OsmGeometry::Line(ls) = &o.geometry else {
+            continue;
+        };
+        let ls = LineString::new(ls.coords().map(|c| to_model(*c)).collect());
+        let width_m = o.tag(&key).and_then(|v| c.widths_m.get(v)).copied().unwrap_or(c.width_m);
+        let w = frame.mm(width_m).max(c.min_outline_mm);
+        let style = geo::algorithm::buffer::BufferStyle::new(w / 2.0)
+            .line_join(geo::algorithm::buffer::LineJoin::Round(ARC_STEP_RAD))
+            .line_cap(geo::algorithm::buffer::LineCap::Round(ARC_STEP_RAD));
+        let b = ls.buffer_with_style(style);
+        if b.0.is_empty() {
+            *s.skipped.entry("degenerate line".into()).or_insert(0) += 1;
+            continue;
+        }
+        pieces.extend(b.0);
+        sources.push(source(o));
+    }
+    if !pieces.is_empty() {
+        let union = geo::unary_union(pieces.iter());
+        let clipped = union.intersection(region_mp).orient(geo::orient::Direction::Default);
+        let a = clipped.unsigned_area();
+        if !clipped.0.is_empty() && a > 0.0 {
+            s.areas = clipped.0.len() as u64;
+            s.sources = sources.len() as u64;
+            s.area_mm2 = a;
+            out.push(Feature { class: ci as u16, area: clipped, sources, attrs: BTreeMap::new() });
+        } else {
+            *s.skipped.entry("outside the region".into()).or_insert(0) += sources.len() as u64;
+        }
+    }
+    (out, s)
 }
 
 /// `area` (a feature of class `c`, clipped to the region) made at least the
@@ -226,7 +264,7 @@ pub(crate) fn classify(
 /// ([`landscaper_model::width::widen_thin`]), clipped to the region again.
 fn printable_width(
     area: MultiPolygon<f64>,
-    c: &crate::stage::ClassSelect,
+    c: &ClassSelect,
     region: &MultiPolygon<f64>,
     s: &mut ClassSummary,
 ) -> MultiPolygon<f64> {

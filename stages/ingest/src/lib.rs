@@ -1,19 +1,28 @@
-//! The ingest stage: DEMs and OpenStreetMap data, read offline, projected to a
-//! local metric CRS and classified into the config's feature classes.
+//! The ingest stage (paper §3, §4.1.1, §6.1): DEMs and OpenStreetMap data,
+//! read offline, projected to a local metric CRS and classified into the
+//! config's feature classes.
 //!
 //! * [`dem`] reads GeoTIFF rasters (pure Rust; every GDAL format with the
 //!   `gdal` feature), mosaics several files, fills voids.
 //! * [`proj`] is the map projection: WGS84 geographic and UTM.
 //! * [`osm`] reads OSM PBF and XML and assembles ways and multipolygon
 //!   relations into polygons with holes.
+//! * [`run`] is the stage: [`IngestParams`] in, [`Ingested`] out.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
 mod classify;
 pub mod dem;
+mod error;
 mod geojson;
 pub mod osm;
+mod output;
+mod params;
 pub mod proj;
 mod stage;
 
+pub use error::IngestError;
 pub use geojson::{geojson, multipolygon as geojson_multipolygon};
-pub use stage::{
-    backends, run, summary, ClassSelect, ClassSummary, IngestError, IngestParams, IngestSummary, Ingested, VERSION,
-};
+pub use output::{summary, ClassSummary, IngestSummary, Ingested};
+pub use params::{backends, ClassSelect, IngestParams};
+pub use stage::{run, VERSION};

@@ -5,16 +5,16 @@ use landscaper_triangulate::{Mesh, REGION};
 use crate::MarkError;
 
 /// No neighbour / no constraint.
-pub const NONE: u32 = u32::MAX;
+pub(crate) const NONE: u32 = u32::MAX;
 
 /// Neighbours and constraint edges of every triangle side.
 ///
 /// Side `k` of triangle `t` is the directed edge `v[k] → v[(k + 1) % 3]`; the
 /// triangle lies on its left.
 pub struct Adjacency {
-    /// The triangle across each side, or [`NONE`] on the mesh boundary.
+    /// The triangle across each side, or `u32::MAX` on the mesh boundary.
     pub nbr: Vec<[u32; 3]>,
-    /// Index into `Mesh::constraints` for each side, or [`NONE`].
+    /// Index into `Mesh::constraints` for each side, or `u32::MAX`.
     pub constraint: Vec<[u32; 3]>,
 }
 
@@ -63,7 +63,7 @@ impl Adjacency {
 
 /// Winding-number changes `(feature, ±1)` when leaving triangle `tri` across
 /// its side `k` (from its left to its right). The region outline is skipped.
-pub fn crossing(m: &Mesh, tri: &[u32; 3], k: usize, c: u32, out: &mut Vec<(u32, i32)>) {
+pub(crate) fn crossing(m: &Mesh, tri: &[u32; 3], k: usize, c: u32, out: &mut Vec<(u32, i32)>) {
     out.clear();
     if c == NONE {
         return;

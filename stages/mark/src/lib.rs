@@ -2,18 +2,25 @@
 //! features contain each triangle, the containment tree T, one visible
 //! feature per triangle, and the feature submeshes.
 //!
-//! Marking is region growing over the triangle adjacency ([`winding`]), not a
-//! ray per triangle: one exact ray per connected component seeds the winding
+//! Marking is region growing over the triangle adjacency
+//! ([`winding_numbers`]), not a ray per triangle: one exact ray per connected component seeds the winding
 //! numbers, and crossing a constraint edge changes the winding number of each
 //! feature whose boundary runs along it. Coinciding boundaries, holes touching
 //! outer rings and identical features of different classes are exact because
 //! every boundary on an edge is applied.
 
-pub mod adjacency;
-pub mod overlap;
-pub mod submesh;
-pub mod tree;
-pub mod winding;
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod adjacency;
+mod overlap;
+mod submesh;
+mod tree;
+mod winding;
+
+pub use adjacency::Adjacency;
+pub use submesh::polygons;
+pub use winding::{grow as winding_numbers, Windings};
 
 use landscaper_model::{ProgressSink, Terrain};
 use landscaper_triangulate::{Triangulated, REGION};
@@ -145,24 +152,9 @@ pub enum MarkError {
 pub fn mark(t: &Terrain, tri: &Triangulated, p: &MarkParams, progress: &dyn ProgressSink) -> Result<Marked, MarkError> {
     let m = &tri.mesh;
     let nf = t.features.len();
-    for c in &m.constraints {
-        if c.a >= c.b || c.b as usize >= m.vertices.len() {
-            return Err(MarkError::BadMesh(format!("constraint edge ({}, {}) is invalid", c.a, c.b)));
-        }
-        if let Some(b) = c.boundaries.iter().find(|b| b.feature != REGION && b.feature as usize >= nf) {
-            return Err(MarkError::UnknownFeature { feature: b.feature, features: nf });
-        }
-    }
+    check_constraints(t, tri)?;
     let ncls = t.classes.len().max(t.features.iter().map(|f| f.class as usize + 1).max().unwrap_or(0));
-    let mut rank = vec![usize::MAX; ncls];
-    for (k, &c) in p.priorities.iter().enumerate() {
-        if c as usize >= ncls {
-            return Err(MarkError::UnknownClass { class: c, classes: ncls });
-        }
-        if rank[c as usize] == usize::MAX {
-            rank[c as usize] = k;
-        }
-    }
+    let rank = class_ranks(&p.priorities, ncls)?;
     let n = m.triangles.len();
     progress.phase("mark: adjacency", n as u64);
     let adj = adjacency::Adjacency::new(m)?;
@@ -189,6 +181,63 @@ pub fn mark(t: &Terrain, tri: &Triangulated, p: &MarkParams, progress: &dyn Prog
     progress.inc(n as u64);
 
     let empty: Vec<u32> = (0..nf as u32).filter(|&f| tree.count[f as usize] == 0).collect();
+    let (classes, base_triangles, base_area_mm2) = class_summaries(t, ncls, &tree, &submeshes, &tri_area);
+    let summary = MarkSummary {
+        triangles: n,
+        classes,
+        base_triangles,
+        base_area_mm2,
+        empty_features: empty.len(),
+        overlaps_by_priority: res.by_priority,
+        overlaps_by_boundary: res.by_boundary,
+        tiny_overlaps_dropped: res.tiny,
+        tree_depth: tree.depth,
+        states: w.states.len(),
+        inconsistent_crossings: w.inconsistent,
+    };
+    tracing::debug!(?summary, "marked");
+    Ok(Marked { smallest, visible: res.visible, parent: tree.parent, empty, submeshes, summary })
+}
+
+/// Checks that every constraint edge is a valid vertex pair and names only
+/// features of the terrain.
+fn check_constraints(t: &Terrain, tri: &Triangulated) -> Result<(), MarkError> {
+    let m = &tri.mesh;
+    let nf = t.features.len();
+    for c in &m.constraints {
+        if c.a >= c.b || c.b as usize >= m.vertices.len() {
+            return Err(MarkError::BadMesh(format!("constraint edge ({}, {}) is invalid", c.a, c.b)));
+        }
+        if let Some(b) = c.boundaries.iter().find(|b| b.feature != REGION && b.feature as usize >= nf) {
+            return Err(MarkError::UnknownFeature { feature: b.feature, features: nf });
+        }
+    }
+    Ok(())
+}
+
+/// Per class (of `ncls`): its position in `priorities` (the first if it is
+/// listed twice), `usize::MAX` if unlisted.
+fn class_ranks(priorities: &[u16], ncls: usize) -> Result<Vec<usize>, MarkError> {
+    let mut rank = vec![usize::MAX; ncls];
+    for (k, &c) in priorities.iter().enumerate() {
+        if c as usize >= ncls {
+            return Err(MarkError::UnknownClass { class: c, classes: ncls });
+        }
+        if rank[c as usize] == usize::MAX {
+            rank[c as usize] = k;
+        }
+    }
+    Ok(rank)
+}
+
+/// The figures of every class, and the triangles and area of the bare base.
+fn class_summaries(
+    t: &Terrain,
+    ncls: usize,
+    tree: &tree::Tree,
+    submeshes: &[Submesh],
+    tri_area: &[f64],
+) -> (Vec<ClassSummary>, usize, f64) {
     let mut classes: Vec<ClassSummary> = (0..ncls)
         .map(|c| ClassSummary {
             class: c as u16,
@@ -206,7 +255,7 @@ pub fn mark(t: &Terrain, tri: &Triangulated, p: &MarkParams, progress: &dyn Prog
         cs.nonempty += usize::from(tree.count[f] > 0);
     }
     let (mut base_triangles, mut base_area_mm2) = (0, 0.0);
-    for s in &submeshes {
+    for s in submeshes {
         let area: f64 = s.triangles.iter().map(|&k| tri_area[k as usize]).sum();
         if s.feature == u32::MAX {
             base_triangles = s.triangles.len();
@@ -218,21 +267,7 @@ pub fn mark(t: &Terrain, tri: &Triangulated, p: &MarkParams, progress: &dyn Prog
             cs.area_mm2 += area;
         }
     }
-    let summary = MarkSummary {
-        triangles: n,
-        classes,
-        base_triangles,
-        base_area_mm2,
-        empty_features: empty.len(),
-        overlaps_by_priority: res.by_priority,
-        overlaps_by_boundary: res.by_boundary,
-        tiny_overlaps_dropped: res.tiny,
-        tree_depth: tree.depth,
-        states: w.states.len(),
-        inconsistent_crossings: w.inconsistent,
-    };
-    tracing::debug!(?summary, "marked");
-    Ok(Marked { smallest, visible: res.visible, parent: tree.parent, empty, submeshes, summary })
+    (classes, base_triangles, base_area_mm2)
 }
 
 /// The ancestors of `feature` in T, nearest first, up to the root (the

@@ -9,7 +9,7 @@ use crate::adjacency::{Adjacency, NONE};
 use crate::Submesh;
 
 /// Groups triangles by visible feature (the base, `u32::MAX`, sorts last).
-pub fn build(m: &Mesh, adj: &Adjacency, visible: &[u32], class: &[u16]) -> Vec<Submesh> {
+pub(crate) fn build(m: &Mesh, adj: &Adjacency, visible: &[u32], class: &[u16]) -> Vec<Submesh> {
     let mut groups: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
     for (t, &f) in visible.iter().enumerate() {
         groups.entry(f).or_default().push(t as u32);

@@ -11,7 +11,7 @@ use std::cmp::Ordering;
 use crate::winding::Windings;
 
 /// Sizes, f_t and the tree.
-pub struct Tree {
+pub(crate) struct Tree {
     /// Triangles of each M_i.
     pub count: Vec<u64>,
     /// Area (mm²) of each M_i.
@@ -53,7 +53,7 @@ impl Tree {
 }
 
 /// Builds sizes, f_t and the tree from the winding numbers.
-pub fn build(w: &Windings, tri_area: &[f64], features: usize) -> Tree {
+pub(crate) fn build(w: &Windings, tri_area: &[f64], features: usize) -> Tree {
     let ns = w.states.len();
     let (mut s_count, mut s_area) = (vec![0u64; ns], vec![0.0f64; ns]);
     for (t, &s) in w.of.iter().enumerate() {

@@ -3,8 +3,8 @@
 
 use geo::{Area, Contains};
 use geo_types::{MultiPolygon, Point};
-use landscaper_mark::adjacency::Adjacency;
-use landscaper_mark::{mark, winding, MarkParams};
+use landscaper_mark::Adjacency;
+use landscaper_mark::{mark, winding_numbers, MarkParams};
 use landscaper_model::NoProgress;
 use landscaper_triangulate::synthetic::{bumpy, grid, poly, rect, terrain};
 use landscaper_triangulate::{triangulate, TriParams};
@@ -83,7 +83,7 @@ fn containing_sets_match_point_in_polygon() {
         assert!(tri.summary.max_error_mm <= 0.05 + 1e-9, "case {case}: {:?}", tri.summary);
         let mesh = &tri.mesh;
         let adj = Adjacency::new(mesh).unwrap();
-        let w = winding::grow(mesh, &adj);
+        let w = winding_numbers(mesh, &adj);
         assert_eq!(w.inconsistent, 0, "case {case}");
         let m = mark(&t, &tri, &MarkParams::default(), &NoProgress).unwrap();
         let (mut mismatches, mut slivers, mut sliver_area) = (0, 0, 0.0);

@@ -8,8 +8,8 @@ use std::path::Path;
 
 use geo::{BoundingRect, Contains};
 use geo_types::Point;
-use landscaper_mark::adjacency::Adjacency;
-use landscaper_mark::{mark, winding, MarkParams};
+use landscaper_mark::Adjacency;
+use landscaper_mark::{mark, winding_numbers, MarkParams};
 use landscaper_model::{Config, NoProgress};
 use landscaper_triangulate::{triangulate, TriParams};
 
@@ -43,7 +43,7 @@ fn check(config: &str) {
     }
     let mesh = &tri.mesh;
     let adj = Adjacency::new(mesh).unwrap();
-    let w = winding::grow(mesh, &adj);
+    let w = winding_numbers(mesh, &adj);
     let (mut set_bad, mut vis_bad, mut small_bad, mut bad_area, mut unexplained) = (0usize, 0usize, 0usize, 0.0, 0);
     let n = mesh.triangles.len();
     for (k, tr) in mesh.triangles.iter().enumerate() {

@@ -91,7 +91,7 @@ fn d_min_printed_width() -> f64 {
 }
 
 /// The paper's smallest printable width (section 6.1), mm.
-pub const PAPER_MIN_WIDTH_MM: f64 = 0.5;
+pub(crate) const PAPER_MIN_WIDTH_MM: f64 = 0.5;
 fn d_min_area() -> f64 {
     0.25
 }
@@ -128,6 +128,12 @@ impl TagRule {
         Ok(TagRule { key: key.to_string(), values })
     }
 
+    /// Parses a list of rules, leaving out the invalid ones (which
+    /// [`FeatureClass::validate`] reports).
+    pub fn parse_all(rules: &[String]) -> Vec<TagRule> {
+        rules.iter().filter_map(|s| TagRule::parse(s).ok()).collect()
+    }
+
     /// Whether a tag list (sorted or not) matches this rule.
     pub fn matches<'a>(&self, tags: impl IntoIterator<Item = (&'a str, &'a str)>) -> bool {
         tags.into_iter().any(|(k, v)| k == self.key && (self.values.is_empty() || self.values.iter().any(|x| x == v)))
@@ -135,33 +141,9 @@ impl TagRule {
 }
 
 impl FeatureClass {
-    /// Parsed `tags` rules (validated by [`FeatureClass::validate`]).
-    pub fn rules(&self) -> Vec<TagRule> {
-        self.tags.iter().filter_map(|s| TagRule::parse(s).ok()).collect()
-    }
-
-    /// Parsed `exclude` rules.
-    pub fn exclude_rules(&self) -> Vec<TagRule> {
-        self.exclude.iter().filter_map(|s| TagRule::parse(s).ok()).collect()
-    }
-
     /// The material pieces of this class print in (the class name unless set).
     pub fn material(&self) -> &str {
         self.material.as_deref().unwrap_or(&self.name)
-    }
-
-    /// The real-world width in metres of a path with these tags.
-    pub fn path_width_m(&self, tags: &[(&str, &str)]) -> f64 {
-        if let Some(rule) = self.rules().first() {
-            for (k, v) in tags {
-                if *k == rule.key {
-                    if let Some(w) = self.widths_m.get(*v) {
-                        return *w;
-                    }
-                }
-            }
-        }
-        self.width_m
     }
 
     /// The total clearance (mm) of this class's pieces: its own
@@ -238,7 +220,7 @@ fn class(name: &str, kind: FeatureKind, color: &str, tags: &[&str]) -> FeatureCl
 }
 
 /// The default feature classes, used when a config names none.
-pub fn default_feature_classes() -> Vec<FeatureClass> {
+pub(crate) fn default_feature_classes() -> Vec<FeatureClass> {
     use FeatureKind::*;
     let mut roads = class(
         "roads",

@@ -594,16 +594,31 @@ impl Config {
         self.name.as_deref().unwrap_or("model")
     }
 
+    /// Checks every field and their consistency; the first problem found is the error.
     fn validate(&self, path: &Path) -> Result<(), ConfigError> {
-        let bad = |field: &str, message: String| ConfigError::Invalid {
+        self.check_fields().map_err(|(field, message)| ConfigError::Invalid {
             file: path.to_path_buf(),
-            field: field.to_string(),
+            field,
             message,
-        };
+        })
+    }
+
+    /// Runs the checks in a fixed order: a config with several problems
+    /// always reports the same one.
+    fn check_fields(&self) -> Result<(), FieldError> {
         if let Some(name) = &self.name {
             check_name(name).map_err(|m| bad("name", m))?;
         }
         self.region.check(self.crs.is_some()).map_err(|(field, m)| bad(field, m))?;
+        self.check_ranges()?;
+        self.check_bed()?;
+        self.check_settings()?;
+        self.check_work()?;
+        self.check_classes()
+    }
+
+    /// Checks the numbers that must be positive, or zero or positive.
+    fn check_ranges(&self) -> Result<(), FieldError> {
         let positive = [
             ("scale", self.scale),
             ("vertical_exaggeration", self.vertical_exaggeration),
@@ -654,21 +669,29 @@ impl Config {
                 return Err(bad(field, format!("must be zero or positive, got {v}")));
             }
         }
+        Ok(())
+    }
+
+    /// Checks that the bed leaves room inside its margin.
+    fn check_bed(&self) -> Result<(), FieldError> {
         match self.printer.bed {
             Bed::Rectangle([w, d]) if !(w > 2.0 * self.printer.margin_mm && d > 2.0 * self.printer.margin_mm) => {
-                return Err(bad(
+                Err(bad(
                     "printer.bed.rectangle",
                     format!("[{w}, {d}] mm leaves no room inside a {} mm margin", self.printer.margin_mm),
-                ));
+                ))
             }
-            Bed::Circle(dia) if dia <= 2.0 * self.printer.margin_mm => {
-                return Err(bad(
-                    "printer.bed.circle",
-                    format!("{dia} mm leaves no room inside a {} mm margin", self.printer.margin_mm),
-                ));
-            }
-            _ => {}
+            Bed::Circle(dia) if dia <= 2.0 * self.printer.margin_mm => Err(bad(
+                "printer.bed.circle",
+                format!("{dia} mm leaves no room inside a {} mm margin", self.printer.margin_mm),
+            )),
+            _ => Ok(()),
         }
+    }
+
+    /// Checks the settings whose valid range depends on another setting or
+    /// on what a printer can do.
+    fn check_settings(&self) -> Result<(), FieldError> {
         if self.fit_offset_mm > 2.0 {
             return Err(bad(
                 "fit_offset_mm",
@@ -697,6 +720,11 @@ impl Config {
         if self.segmentation.rotations == 0 || self.segmentation.translations == 0 {
             return Err(bad("segmentation", "rotations and translations must be at least 1".into()));
         }
+        Ok(())
+    }
+
+    /// Checks that the segmentation search stays within [`crate::limits`].
+    fn check_work(&self) -> Result<(), FieldError> {
         let cell_mm = match self.printer.bed {
             Bed::Rectangle([w, d]) => w.min(d),
             Bed::Circle(dia) => dia / std::f64::consts::SQRT_2,
@@ -708,7 +736,11 @@ impl Config {
             scale: self.scale,
             cell_mm,
         };
-        crate::limits::check(&work).map_err(|(field, m)| bad(field, m))?;
+        crate::limits::check(&work).map_err(|(field, m)| bad(field, m))
+    }
+
+    /// Checks the inputs, the feature classes and the priorities naming them.
+    fn check_classes(&self) -> Result<(), FieldError> {
         if self.inputs.dem.is_empty() {
             return Err(bad("inputs.dem", "name at least one DEM file (GeoTIFF)".into()));
         }
@@ -730,4 +762,12 @@ impl Config {
         }
         Ok(())
     }
+}
+
+/// A config field (its JSON path) and what is wrong with it.
+type FieldError = (String, String);
+
+/// The error for `field`.
+fn bad(field: &str, message: String) -> FieldError {
+    (field.to_string(), message)
 }

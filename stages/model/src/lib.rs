@@ -1,22 +1,28 @@
-//! Shared model types of Landscaper.
+//! Shared model types of Landscaper: the config (one JSON file per model)
+//! and the data that flows between the stages (paper §3, §4: the terrain a
+//! DEM and OpenStreetMap make, the feature classes that become layers).
 //!
-//! * [`config`]: the model config (one JSON file per model) and its defaults.
-//! * [`classes`]: feature classes and their OSM tag rules.
-//! * [`terrain`]: what ingest hands to the later stages.
+//! * [`config`]: the model config and its defaults, validated.
+//! * [`FeatureClass`]: feature classes and their OSM tag rules.
+//! * [`Terrain`]: what ingest hands to the later stages.
 //! * [`width`]: the parts of an area too narrow to print.
-pub mod classes;
+//! * [`ProgressSink`]: how stages report progress.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod classes;
 pub mod config;
 mod fields;
-pub mod limits;
+mod limits;
+mod progress;
 mod region;
-pub mod terrain;
+mod terrain;
 pub mod width;
 
 pub use classes::{FeatureClass, FeatureKind, TagRule};
 pub use config::{Config, ConfigError};
-pub use terrain::{Feature, Frame, HeightGrid, SourceRef, Terrain};
-pub mod progress;
 pub use progress::{NoProgress, ProgressSink};
+pub use terrain::{Feature, Frame, HeightGrid, SourceRef, Terrain};
 
 /// Whether this runs in CI: `CI` set to anything but `""`, `0` or `false`.
 /// Tests ask it so that in CI a missing data file or external tool fails

@@ -4,23 +4,23 @@
 //! the field, the limit and what to change.
 
 /// Most rotations searched per layer (one per half degree of [0, π/4]).
-pub const MAX_ROTATIONS: u32 = 90;
+pub(crate) const MAX_ROTATIONS: u32 = 90;
 
 /// Most translations searched along each grid axis.
-pub const MAX_TRANSLATIONS: u32 = 50;
+pub(crate) const MAX_TRANSLATIONS: u32 = 50;
 
 /// Most grid configurations (rotations × translations²) searched per layer:
 /// each costs one pass over the layer's rings (the default is 1,000).
-pub const MAX_CONFIGURATIONS: u64 = 50_000;
+pub(crate) const MAX_CONFIGURATIONS: u64 = 50_000;
 
 /// The longest side of a model, mm (10 m: about 2,800 base pieces on the
 /// paper's 200 × 250 mm printer).
-pub const MAX_MODEL_SIDE_MM: f64 = 10_000.0;
+pub(crate) const MAX_MODEL_SIDE_MM: f64 = 10_000.0;
 
 /// The model's size on the print bed, mm (east–west, north–south), from the
 /// region's extent on a sphere and the scale: good to a fraction of a per
 /// cent, enough for a limit and an estimate.
-pub fn model_size_mm(bbox: [f64; 4], scale: f64) -> [f64; 2] {
+pub(crate) fn model_size_mm(bbox: [f64; 4], scale: f64) -> [f64; 2] {
     let [x0, y0, x1, y1] = bbox;
     let m_per_deg = 6_371_008.8 * std::f64::consts::PI / 180.0;
     let east = (x1 - x0) * m_per_deg * ((y0 + y1) / 2.0).to_radians().cos();
@@ -29,7 +29,7 @@ pub fn model_size_mm(bbox: [f64; 4], scale: f64) -> [f64; 2] {
 }
 
 /// What the limits look at: the search and the model's extent.
-pub struct Work {
+pub(crate) struct Work {
     /// `segmentation.rotations` and `translations`.
     pub rotations: u32,
     /// See `rotations`.
@@ -43,7 +43,7 @@ pub struct Work {
 }
 
 /// The first limit `w` exceeds, as (field, message).
-pub fn check(w: &Work) -> Result<(), (&'static str, String)> {
+pub(crate) fn check(w: &Work) -> Result<(), (&'static str, String)> {
     let s = w;
     if s.rotations > MAX_ROTATIONS {
         return Err((

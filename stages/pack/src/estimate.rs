@@ -50,7 +50,7 @@ pub struct PieceEstimate {
 impl PieceEstimate {
     /// Filament extruded (mm³): walls, skins, infill, support, and the raft
     /// if `raft`.
-    pub fn extruded_mm3(&self, raft: bool) -> f64 {
+    pub(crate) fn extruded_mm3(&self, raft: bool) -> f64 {
         let r = if raft { self.raft_mm3 } else { 0.0 };
         self.walls_mm3 + self.skins_mm3 + self.infill_mm3 + self.support_mm3 + r
     }
@@ -71,7 +71,7 @@ impl PieceEstimate {
 /// Estimates one piece of enclosed volume `volume_mm3` whose footprint has
 /// area `area_mm2` and boundary length `perimeter_mm`; `needs_support` as the
 /// session file will say ([`crate::files::needs_support`]).
-pub fn piece(
+pub(crate) fn piece(
     solid: &Solid,
     volume_mm3: f64,
     area_mm2: f64,
@@ -95,7 +95,7 @@ pub struct Footprint {
     pub needs_support: bool,
 }
 
-/// [`piece`] from the solid's [`Measures`] and, if known, its layers' cuts
+/// `piece` from the solid's [`Measures`] and, if known, its layers' cuts
 /// (without them, e.g. for a solid base a shell replaces, which is never
 /// built, every wall is taken to have room for all its perimeters).
 pub fn from_measures(
@@ -144,13 +144,13 @@ fn layers(height: f64, p: &PackParams) -> f64 {
 /// The time (s) one piece takes by itself, its raft included if it needs
 /// support: its extrusion and its layers' travel, without a session's layer
 /// changes.
-pub fn piece_seconds(e: &PieceEstimate, p: &PackParams) -> f64 {
+pub(crate) fn piece_seconds(e: &PieceEstimate, p: &PackParams) -> f64 {
     e.seconds(e.needs_support, p)
 }
 
 /// Grams of filament of one piece printed by itself (its raft included if it
 /// needs support).
-pub fn piece_grams(e: &PieceEstimate, p: &PackParams) -> f64 {
+pub(crate) fn piece_grams(e: &PieceEstimate, p: &PackParams) -> f64 {
     e.extruded_mm3(e.needs_support) / 1000.0 * p.density_g_cm3
 }
 

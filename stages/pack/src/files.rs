@@ -5,14 +5,14 @@ use std::collections::HashMap;
 
 use landscaper_design::{stl::stl_bytes, threemf::threemf_bytes_with, Designed, DesignedPiece, Solid};
 
-use crate::geom::Rot;
 use crate::types::{Placement, Session};
 use crate::PackParams;
+use landscaper_geom::Rot;
 
 /// The file-name form of a material: lowercase, every run of characters other
 /// than ASCII letters and digits one `-`, none at the ends (`PLA blue` →
 /// `pla-blue`); `material` if nothing is left.
-pub fn slug(material: &str) -> String {
+pub(crate) fn slug(material: &str) -> String {
     let mut s = String::new();
     for ch in material.chars() {
         if ch.is_ascii_alphanumeric() {
@@ -32,7 +32,7 @@ pub fn slug(material: &str) -> String {
 }
 
 /// The file stem of session `index` (1-based): `01-pla-blue`.
-pub fn file_stem(index: usize, material: &str) -> String {
+pub(crate) fn file_stem(index: usize, material: &str) -> String {
     format!("{index:02}-{}", slug(material))
 }
 
@@ -48,8 +48,8 @@ pub fn stl_path(session: &Session) -> String {
 
 /// A solid moved to its placement: rotated about z through the model
 /// origin, then translated.
-pub fn place_solid(solid: &Solid, p: &Placement) -> Solid {
-    let r = Rot::deg(p.angle_deg);
+fn place_solid(solid: &Solid, p: &Placement) -> Solid {
+    let r = Rot::degrees(p.angle_deg);
     let t = p.translate;
     Solid {
         vertices: solid
@@ -87,7 +87,7 @@ const BRIDGE_MM: f64 = 1.0;
 /// a face looking down (more than about 6° from vertical) higher above the
 /// bed than a bridge. Base pieces and lying pillars stand on a flat bottom
 /// and need none; pieces that follow the terrain underneath, and shells, do.
-pub fn needs_support(s: &Solid) -> bool {
+pub(crate) fn needs_support(s: &Solid) -> bool {
     let z0 = s.vertices.iter().map(|v| v[2]).fold(f64::INFINITY, f64::min);
     s.triangles.iter().any(|t| {
         let p = t.map(|v| s.vertices[v as usize]);
@@ -103,7 +103,7 @@ pub fn needs_support(s: &Solid) -> bool {
 /// infill of the estimate, no skirt (the margin is the printer's), and
 /// support and a two-layer raft where a piece's bottom follows the terrain
 /// (it touches the bed at a point, so it needs both to stand).
-pub fn slicer_config(params: &PackParams, support: bool) -> String {
+fn slicer_config(params: &PackParams, support: bool) -> String {
     let bed = crate::slicer::bed_shape(&params.bed);
     let on = |b: bool| if b { 1 } else { 0 };
     format!(
@@ -120,7 +120,7 @@ pub fn slicer_config(params: &PackParams, support: bool) -> String {
 
 /// The session's plate as a 3MF: one object per piece, named by its code,
 /// with the session's material and colour, and the slicer settings
-/// ([`slicer_config`]) in `Metadata/Slic3r_PE.config`.
+/// (`slicer_config`) in `Metadata/Slic3r_PE.config`.
 pub fn session_3mf(designed: &Designed, session: &Session, params: &PackParams) -> Vec<u8> {
     let solids = session_solids(designed, session);
     let objects: Vec<(String, &Solid, [u8; 3], String)> =

@@ -1,35 +1,38 @@
-#![warn(missing_docs)]
 //! The pack stage (paper §1, §7): pieces packed onto the printer bed, one
 //! material per print session.
 //!
-//! * [`params`]: [`PackParams`], the printer, the packing and the estimate's constants.
-//! * [`stage`]: the stage function [`pack`]; [`types`]: what it returns ([`Packed`]).
-//! * [`geom`] (rotations, hulls, enclosing circles), [`raster`] (the occupancy
-//!   raster), [`place`] (first fit over plates, bottom-left over rotations).
+//! * `params.rs`: [`PackParams`], the printer, the packing and the estimate's constants.
+//! * `stage.rs`: the stage function [`pack`]; `types.rs`: what it returns ([`Packed`]).
+//! * `geom.rs` (rotations, hulls, enclosing circles), `plate.rs` (the printable
+//!   area), `raster.rs` (the occupancy raster), `place.rs` (first fit over
+//!   plates, bottom-left over rotations), [`verify`] (the exact checks).
 //! * [`estimate`]: filament and print time.
-//! * [`files`]: the session 3MF and STL; [`svg`]: the plates and the assembly
-//!   guide; [`png`]: the guide as a PNG; [`preview`]: a shaded picture of the
+//! * [`files`]: the session 3MF and STL; `svg.rs`: the plates and the assembly
+//!   guide; `png.rs`: the guide as a PNG; `preview.rs`: a shaded picture of the
 //!   assembled model; [`slicer`]: PrusaSlicer's own estimate.
+//! * `font.rs` (the stroke font of the PNGs), `label.rs` (where a code goes).
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 pub mod estimate;
 pub mod files;
-pub mod font;
-pub mod geom;
-pub mod label;
-pub mod params;
-pub mod place;
-pub mod png;
-pub mod preview;
-pub mod raster;
+mod font;
+mod label;
+mod params;
+mod place;
+mod plate;
+mod png;
+mod preview;
+mod raster;
 pub mod slicer;
-pub mod stage;
-pub mod svg;
-pub mod types;
+mod stage;
+mod svg;
+mod types;
 pub mod verify;
 
-pub use files::{session_3mf, session_solids, session_stl, slug};
+pub use files::{session_3mf, session_solids, session_stl};
 pub use params::PackParams;
-pub use png::assembly_png;
+pub use png::{assembly_png, svg_png, ASSEMBLY_PX};
 pub use preview::{preview_png, PREVIEW_PX};
 pub use stage::{pack, VERSION};
 pub use svg::{assembly_svg, sessions_svg};

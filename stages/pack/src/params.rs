@@ -127,7 +127,7 @@ impl PackParams {
     }
 
     /// Checks that every parameter is usable.
-    pub fn validate(&self) -> Result<(), PackError> {
+    pub(crate) fn validate(&self) -> Result<(), PackError> {
         let bad = |m: String| Err(PackError::BadParams(m));
         let pos = |v: f64| v > 0.0 && v.is_finite();
         let nonneg = |v: f64| v >= 0.0 && v.is_finite();
@@ -204,7 +204,7 @@ impl PackParams {
     }
 
     /// The bed's area (mm²).
-    pub fn bed_area(&self) -> f64 {
+    pub(crate) fn bed_area(&self) -> f64 {
         match self.bed {
             Bed::Rectangle([w, d]) => w * d,
             Bed::Circle(dia) => std::f64::consts::PI * dia * dia / 4.0,

@@ -11,94 +11,16 @@
 
 use geo::{Area, BoundingRect};
 use geo_types::MultiPolygon;
-use landscaper_model::config::Bed;
 
-use crate::geom::{
-    bbox, edge_angles, hull, min_area_rect_angle, min_enclosing_circle, outer_points, rotated_size, transform, Pt, Rot,
-};
+use crate::plate::{Plate, Printable, TOL};
 use crate::raster::{rasterize, Grid, Shape};
-use crate::PackParams;
-
-/// Slack of the exact fit tests (mm).
-pub const TOL: f64 = 1e-6;
-
-/// The printable area (the bed less the margin) in bed coordinates, and the
-/// raster over it.
-#[derive(Clone, Debug)]
-pub struct Plate {
-    /// Rectangle `[x0, y0, width, depth]` or circle `[cx, cy, radius]`.
-    pub area: Printable,
-    /// Bed coordinates of the raster's corner.
-    pub g0: Pt,
-    /// Raster columns and rows.
-    pub n: [u32; 2],
-    /// Cell size (mm).
-    pub c: f64,
-    /// Half the spacing (mm).
-    pub r: f64,
-    /// The spacing (mm).
-    pub spacing: f64,
-}
-
-/// The printable area.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Printable {
-    /// Corner `(x0, y0)`, width and depth (mm).
-    Rect(f64, f64, f64, f64),
-    /// Centre `(cx, cy)` and radius (mm).
-    Circle(f64, f64, f64),
-}
-
-impl Plate {
-    /// The plate of the parameters.
-    pub fn new(p: &PackParams) -> Plate {
-        let (c, r) = (p.grid_mm, p.spacing_mm / 2.0);
-        let m = p.margin_mm;
-        let (area, span) = match p.bed {
-            Bed::Rectangle([w, d]) => (Printable::Rect(m, m, w - 2.0 * m, d - 2.0 * m), [w - 2.0 * m, d - 2.0 * m]),
-            Bed::Circle(dia) => {
-                let rad = dia / 2.0 - m;
-                (Printable::Circle(dia / 2.0, dia / 2.0, rad), [2.0 * rad, 2.0 * rad])
-            }
-        };
-        let g0 = [m - r, m - r];
-        let n = span.map(|s| ((s + 2.0 * r) / c).ceil() as u32 + 2);
-        Plate { area, g0, n, c, r, spacing: p.spacing_mm }
-    }
-
-    /// The printable extent `[width, depth]` (a circle's diameter twice).
-    fn span(&self) -> Pt {
-        match self.area {
-            Printable::Rect(_, _, w, d) => [w, d],
-            Printable::Circle(_, _, rad) => [2.0 * rad, 2.0 * rad],
-        }
-    }
-
-    /// An empty plate's grid: for a circle the cells no piece can touch
-    /// (entirely outside the circle grown by half the spacing) are occupied.
-    pub fn grid(&self) -> Grid {
-        let mut g = Grid::new(self.n[0], self.n[1]);
-        if let Printable::Circle(cx, cy, rad) = self.area {
-            let big = rad + self.r;
-            for j in 0..self.n[1] {
-                for i in 0..self.n[0] {
-                    let (x0, y0) = (self.g0[0] + i as f64 * self.c, self.g0[1] + j as f64 * self.c);
-                    let dx = (cx - cx.clamp(x0, x0 + self.c)).abs();
-                    let dy = (cy - cy.clamp(y0, y0 + self.c)).abs();
-                    if dx.hypot(dy) > big {
-                        g.set(i, j);
-                    }
-                }
-            }
-            g.refresh();
-        }
-        g
-    }
-}
+use landscaper_geom::{
+    convex_hull, edge_angles, enclosing_circle, min_area_rect_angle, points_bbox, rotated_size, transform, Pt, Rot,
+};
 
 /// A piece at one rotation.
 #[derive(Clone, Debug)]
-pub struct Orient {
+pub(crate) struct Orient {
     /// Rotation (degrees).
     pub deg: f64,
     /// The rotation.
@@ -116,7 +38,7 @@ pub struct Orient {
 
 /// A piece ready to pack.
 #[derive(Clone, Debug)]
-pub struct Prepared {
+pub(crate) struct Prepared {
     /// Index into the design output's pieces.
     pub idx: usize,
     /// Footprint area (mm²).
@@ -130,18 +52,18 @@ pub struct Prepared {
 }
 
 /// Prepares a piece, or says why it fits no plate.
-pub fn prepare(idx: usize, fp: &MultiPolygon<f64>, plate: &Plate, step_deg: f64) -> Result<Prepared, String> {
-    let h = hull(outer_points(fp));
+pub(crate) fn prepare(idx: usize, fp: &MultiPolygon<f64>, plate: &Plate, step_deg: f64) -> Result<Prepared, String> {
+    let h = convex_hull(outer_points(fp));
     if h.len() < 3 || fp.unsigned_area() <= 0.0 {
         return Err("its footprint is empty".into());
     }
     let span = plate.span();
     let fits = |a: f64| {
-        let s = rotated_size(&h, Rot::deg(a));
+        let s = rotated_size(&h, Rot::degrees(a));
         (s[0] <= span[0] + TOL && s[1] <= span[1] + TOL).then(|| (span[0] - s[0]).min(span[1] - s[1]))
     };
     if let Printable::Circle(_, _, rad) = plate.area {
-        let (_, mr) = min_enclosing_circle(&h);
+        let (_, mr) = enclosing_circle(&h);
         if mr > rad + TOL {
             return Err(format!(
                 "its footprint needs a circle of {:.1} mm diameter; the printable circle is {:.1} mm",
@@ -168,7 +90,7 @@ pub fn prepare(idx: usize, fp: &MultiPolygon<f64>, plate: &Plate, step_deg: f64)
     }
     if ok.is_empty() {
         let best = (0..720)
-            .map(|k| rotated_size(&h, Rot::deg(k as f64 * 0.5)))
+            .map(|k| rotated_size(&h, Rot::degrees(k as f64 * 0.5)))
             .min_by(|a, b| (a[0] * a[1]).total_cmp(&(b[0] * b[1])))
             .unwrap_or([0.0, 0.0]);
         return Err(format!(
@@ -182,9 +104,9 @@ pub fn prepare(idx: usize, fp: &MultiPolygon<f64>, plate: &Plate, step_deg: f64)
     let orients: Vec<Orient> = ok
         .into_iter()
         .map(|deg| {
-            let rot = Rot::deg(deg);
+            let rot = Rot::degrees(deg);
             let rh: Vec<Pt> = h.iter().map(|&p| rot.apply(p)).collect();
-            let b = bbox(rh.iter().copied()).unwrap_or([[0.0; 2]; 2]);
+            let b = points_bbox(rh.iter().copied()).unwrap_or([[0.0; 2]; 2]);
             let t0 = [plate.r - b[0][0], plate.r - b[0][1]];
             let size = [b[1][0] - b[0][0], b[1][1] - b[0][1]];
             let local = transform(fp, rot, t0);
@@ -202,7 +124,7 @@ pub fn prepare(idx: usize, fp: &MultiPolygon<f64>, plate: &Plate, step_deg: f64)
 
 /// A piece on a plate.
 #[derive(Clone, Debug)]
-pub struct Placed {
+pub(crate) struct Placed {
     /// Index into the design output's pieces.
     pub idx: usize,
     /// Rotation (degrees).
@@ -217,7 +139,7 @@ pub struct Placed {
 
 /// One plate being filled.
 #[derive(Clone, Debug)]
-pub struct Bin {
+pub(crate) struct Bin {
     /// The occupancy.
     pub grid: Grid,
     /// The pieces on it.
@@ -231,7 +153,7 @@ fn mp_bbox(mp: &MultiPolygon<f64>) -> [Pt; 2] {
 
 /// Whether the exact footprint `fp` (bed coordinates) keeps the spacing to
 /// every piece of `placed`.
-pub fn clear_of(fp: &MultiPolygon<f64>, placed: &[Placed], spacing: f64) -> bool {
+fn clear_of(fp: &MultiPolygon<f64>, placed: &[Placed], spacing: f64) -> bool {
     let b = mp_bbox(fp);
     placed.iter().all(|q| {
         let far = (0..2).any(|k| q.bbox[0][k] > b[1][k] + spacing || b[0][k] > q.bbox[1][k] + spacing);
@@ -255,7 +177,7 @@ fn in_circle(plate: &Plate, o: &Orient, t: Pt) -> bool {
 }
 
 /// Finds the best spot for `piece` on `bin`: (orientation, translation, footprint).
-pub fn find(
+fn find(
     plate: &Plate,
     bin: &Bin,
     piece: &Prepared,
@@ -293,7 +215,7 @@ pub fn find(
 }
 
 /// Puts a piece on a bin.
-pub fn put(bin: &mut Bin, piece: &Prepared, k: usize, cell: [u32; 2], t: Pt, footprint: MultiPolygon<f64>) {
+fn put(bin: &mut Bin, piece: &Prepared, k: usize, cell: [u32; 2], t: Pt, footprint: MultiPolygon<f64>) {
     let o = &piece.orients[k];
     bin.grid.put(&o.shape, cell[0], cell[1]);
     let bbox = mp_bbox(&footprint);
@@ -302,10 +224,10 @@ pub fn put(bin: &mut Bin, piece: &Prepared, k: usize, cell: [u32; 2], t: Pt, foo
 
 /// Places `piece` alone at the centre of a circular plate (its minimum
 /// enclosing circle on the bed's centre), when the raster finds no offset.
-pub fn centred(plate: &Plate, bin: &mut Bin, piece: &Prepared, fp: &MultiPolygon<f64>) -> bool {
+fn centred(plate: &Plate, bin: &mut Bin, piece: &Prepared, fp: &MultiPolygon<f64>) -> bool {
     let Printable::Circle(cx, cy, _) = plate.area else { return false };
     let Some(o) = piece.orients.first() else { return false };
-    let (m, _) = min_enclosing_circle(&o.hull);
+    let (m, _) = enclosing_circle(&o.hull);
     let t = [o.t0[0] + cx - m[0], o.t0[1] + cy - m[1]];
     if !in_circle(plate, o, t) {
         return false;
@@ -322,10 +244,10 @@ pub fn centred(plate: &Plate, bin: &mut Bin, piece: &Prepared, fp: &MultiPolygon
 }
 
 /// The bins of a packing, and the pieces (index) no empty plate could take, with why.
-pub type Packing = (Vec<Bin>, Vec<(usize, String)>);
+pub(crate) type Packing = (Vec<Bin>, Vec<(usize, String)>);
 
 /// Packs `pieces` (already in packing order) into bins.
-pub fn pack_material(
+pub(crate) fn pack_material(
     plate: &Plate,
     pieces: &[&Prepared],
     footprints: &[&MultiPolygon<f64>],
@@ -357,4 +279,9 @@ pub fn pack_material(
         tick();
     }
     (bins, failed)
+}
+
+/// The exterior points of every polygon of `mp`.
+fn outer_points(mp: &MultiPolygon<f64>) -> Vec<Pt> {
+    mp.0.iter().flat_map(|p| p.exterior().0.iter().map(|c| [c.x, c.y])).collect()
 }

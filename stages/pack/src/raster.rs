@@ -13,7 +13,7 @@ use geo_types::MultiPolygon;
 /// A piece's cells at one rotation: per cell row (from y = 0 up), the
 /// half-open column runs `[a, b)` it occupies.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Shape {
+pub(crate) struct Shape {
     /// Runs per row.
     pub rows: Vec<Vec<(u32, u32)>>,
     /// Width in cells (columns `0..w` hold all runs).
@@ -32,7 +32,7 @@ impl Shape {
 /// Rasterizes `mp` dilated by `r` into cells of size `c` whose corner is the
 /// origin; `mp` lies in `[r, ∞)²` so the dilation lies in the first quadrant.
 /// `size` is the extent (mm) the dilation fits in.
-pub fn rasterize(mp: &MultiPolygon<f64>, r: f64, c: f64, size: [f64; 2]) -> Shape {
+pub(crate) fn rasterize(mp: &MultiPolygon<f64>, r: f64, c: f64, size: [f64; 2]) -> Shape {
     let w = ((size[0] / c).floor() as usize + 1).max(1);
     let h = ((size[1] / c).floor() as usize + 1).max(1);
     let words = w.div_ceil(64);
@@ -206,7 +206,7 @@ fn runs(row: &[u64], w: usize) -> Vec<(u32, u32)> {
 
 /// One plate's occupancy.
 #[derive(Clone, Debug)]
-pub struct Grid {
+pub(crate) struct Grid {
     /// Columns.
     pub nx: u32,
     /// Rows.

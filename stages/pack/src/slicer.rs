@@ -23,7 +23,7 @@ pub struct SlicerEstimate {
 }
 
 /// Minutes of a PrusaSlicer duration such as `1d 2h 3m 4s` or `12m 5s`.
-pub fn parse_duration(s: &str) -> Option<f64> {
+fn parse_duration(s: &str) -> Option<f64> {
     let mut minutes = 0.0;
     let mut any = false;
     for part in s.split_whitespace() {
@@ -42,7 +42,7 @@ pub fn parse_duration(s: &str) -> Option<f64> {
 }
 
 /// The estimate in a G-code's comments, if it has the printing time.
-pub fn parse_gcode(gcode: &str) -> Option<SlicerEstimate> {
+fn parse_gcode(gcode: &str) -> Option<SlicerEstimate> {
     let mut e = SlicerEstimate::default();
     let mut time = None;
     for line in gcode.lines().filter(|l| l.starts_with(';')) {

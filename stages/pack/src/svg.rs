@@ -9,12 +9,13 @@ use geo_types::MultiPolygon;
 use landscaper_design::Designed;
 use landscaper_model::config::Bed;
 
-use crate::geom::{bbox, Pt};
 use crate::label::label_point;
+use crate::types::Session;
 use crate::{PackParams, Packed};
+use landscaper_geom::{points_bbox, Pt};
 
 /// Escapes text for XML.
-pub fn escape(s: &str) -> String {
+fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
@@ -111,83 +112,98 @@ pub fn sessions_svg(packed: &Packed, params: &PackParams) -> String {
     let _ = writeln!(o, r#"<rect width="{}" height="{}" fill="white"/>"#, n(w), n(h));
     for (k, s) in packed.sessions.iter().enumerate() {
         let (ox, oy) = (gap + (k % cols) as f64 * cw, gap + (k / cols) as f64 * ch + title);
-        let f = move |x: f64, y: f64| [ox + x, oy + bd - y];
-        let _ = writeln!(o, r#"<g id="session-{}">"#, s.index);
-        text_left(
-            &mut o,
-            [ox, oy - 4.0],
-            5.0,
-            "black",
-            &format!(
-                "{} · {} pieces · {:.0} % · {:.0} g · {:.1} h",
-                s.file_stem,
-                s.placements.len(),
-                100.0 * s.bed_fill,
-                s.filament_g,
-                s.print_minutes / 60.0
-            ),
-        );
-        let m = params.margin_mm;
-        match params.bed {
-            Bed::Rectangle(_) => {
-                let _ = writeln!(
-                    o,
-                    r##"<rect x="{}" y="{}" width="{}" height="{}" fill="#f4f4f4" stroke="#333" stroke-width="0.6"/>"##,
-                    n(ox),
-                    n(oy),
-                    n(bw),
-                    n(bd)
-                );
-                let _ = writeln!(
-                    o,
-                    r##"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#999" stroke-width="0.3" stroke-dasharray="2 2"/>"##,
-                    n(ox + m),
-                    n(oy + m),
-                    n(bw - 2.0 * m),
-                    n(bd - 2.0 * m)
-                );
-            }
-            Bed::Circle(dia) => {
-                let c = f(dia / 2.0, dia / 2.0);
-                let _ = writeln!(
-                    o,
-                    r##"<circle cx="{}" cy="{}" r="{}" fill="#f4f4f4" stroke="#333" stroke-width="0.6"/>"##,
-                    n(c[0]),
-                    n(c[1]),
-                    n(dia / 2.0)
-                );
-                let _ = writeln!(
-                    o,
-                    r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#999" stroke-width="0.3" stroke-dasharray="2 2"/>"##,
-                    n(c[0]),
-                    n(c[1]),
-                    n(dia / 2.0 - m)
-                );
-            }
-        }
-        for p in &s.placements {
-            let _ = writeln!(
-                o,
-                r#"<path d="{}" fill="{}" fill-opacity="0.7" fill-rule="evenodd" stroke="{}" stroke-width="0.4"/>"#,
-                path_d(&p.footprint, &f),
-                hex(s.color),
-                hex(dark(s.color))
-            );
-        }
-        for p in &s.placements {
-            let (c, r) = label_point(&p.footprint);
-            text(&mut o, f(c[0], c[1]), font_size(&p.code, r, 1.5, 8.0), "black", &p.code);
-        }
-        o.push_str("</g>\n");
+        plate_panel(&mut o, s, params, [ox, oy]);
     }
     o.push_str("</svg>\n");
     o
 }
 
+/// One session's plate with its top left corner at `at`: the title, the
+/// bed, the pieces and their codes.
+fn plate_panel(o: &mut String, s: &Session, params: &PackParams, at: Pt) {
+    let (bw, bd) = params.bed_size();
+    let [ox, oy] = at;
+    let f = move |x: f64, y: f64| [ox + x, oy + bd - y];
+    let _ = writeln!(o, r#"<g id="session-{}">"#, s.index);
+    text_left(
+        o,
+        [ox, oy - 4.0],
+        5.0,
+        "black",
+        &format!(
+            "{} · {} pieces · {:.0} % · {:.0} g · {:.1} h",
+            s.file_stem,
+            s.placements.len(),
+            100.0 * s.bed_fill,
+            s.filament_g,
+            s.print_minutes / 60.0
+        ),
+    );
+    bed_outline(o, params, at, [bw, bd], &f);
+    for p in &s.placements {
+        let _ = writeln!(
+            o,
+            r#"<path d="{}" fill="{}" fill-opacity="0.7" fill-rule="evenodd" stroke="{}" stroke-width="0.4"/>"#,
+            path_d(&p.footprint, &f),
+            hex(s.color),
+            hex(dark(s.color))
+        );
+    }
+    for p in &s.placements {
+        let (c, r) = label_point(&p.footprint);
+        text(o, f(c[0], c[1]), font_size(&p.code, r, 1.5, 8.0), "black", &p.code);
+    }
+    o.push_str("</g>\n");
+}
+
+/// The bed of size `[bw, bd]` with its corner at `at` (`f` maps bed
+/// coordinates into the picture), and its margin dashed.
+fn bed_outline(o: &mut String, params: &PackParams, at: Pt, [bw, bd]: Pt, f: &dyn Fn(f64, f64) -> Pt) {
+    let [ox, oy] = at;
+    let m = params.margin_mm;
+    match params.bed {
+        Bed::Rectangle(_) => {
+            let _ = writeln!(
+                o,
+                r##"<rect x="{}" y="{}" width="{}" height="{}" fill="#f4f4f4" stroke="#333" stroke-width="0.6"/>"##,
+                n(ox),
+                n(oy),
+                n(bw),
+                n(bd)
+            );
+            let _ = writeln!(
+                o,
+                r##"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#999" stroke-width="0.3" stroke-dasharray="2 2"/>"##,
+                n(ox + m),
+                n(oy + m),
+                n(bw - 2.0 * m),
+                n(bd - 2.0 * m)
+            );
+        }
+        Bed::Circle(dia) => {
+            let c = f(dia / 2.0, dia / 2.0);
+            let _ = writeln!(
+                o,
+                r##"<circle cx="{}" cy="{}" r="{}" fill="#f4f4f4" stroke="#333" stroke-width="0.6"/>"##,
+                n(c[0]),
+                n(c[1]),
+                n(dia / 2.0)
+            );
+            let _ = writeln!(
+                o,
+                r##"<circle cx="{}" cy="{}" r="{}" fill="none" stroke="#999" stroke-width="0.3" stroke-dasharray="2 2"/>"##,
+                n(c[0]),
+                n(c[1]),
+                n(dia / 2.0 - m)
+            );
+        }
+    }
+}
+
 /// The layers of `designed` in the order to place them: the pillars (if
 /// any base piece is a shell), the base, then the others in order of first
 /// appearance.
-pub fn layer_order(designed: &Designed) -> Vec<String> {
+fn layer_order(designed: &Designed) -> Vec<String> {
     let mut order: Vec<String> = Vec::new();
     for p in &designed.pieces {
         if !order.contains(&p.layer) {
@@ -213,71 +229,130 @@ pub fn assembly_svg(designed: &Designed, packed: &Packed) -> String {
     let layers = layer_order(designed);
     let printed: BTreeSet<&str> =
         packed.sessions.iter().flat_map(|s| s.placements.iter().map(|p| p.code.as_str())).collect();
-    let all = bbox(designed.pieces.iter().flat_map(|p| {
-        p.footprint.0.iter().flat_map(|q| q.exterior().0.iter().map(|c| [c.x, c.y])).collect::<Vec<_>>()
-    }))
-    .unwrap_or([[0.0, 0.0], [100.0, 100.0]]);
-    let (mw, mh) = ((all[1][0] - all[0][0]).max(1.0), (all[1][1] - all[0][1]).max(1.0));
-    let unit = mw.max(mh) / 100.0; // 1 % of the model's size, for strokes and text
-    let (gap, title) = (6.0 * unit, 7.0 * unit);
-    let cols = layers.len().clamp(1, 3);
-    let rows = layers.len().div_ceil(cols).max(1);
-    let (cw, ch) = (mw + gap, mh + gap + title);
-    let legend_h = (layers.len() as f64 + 1.5) * 6.0 * unit + gap;
-    let (w, h) = (cols as f64 * cw + gap, rows as f64 * ch + gap + legend_h);
+    let g = Guide::new(designed, layers.len());
     let mut o = String::new();
     let _ = writeln!(
         o,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" viewBox="0 0 {} {}" {HEAD}>"#,
-        n(1200.0 * w / w.max(h)),
-        n(1200.0 * h / w.max(h)),
-        n(w),
-        n(h)
+        n(1200.0 * g.w / g.w.max(g.h)),
+        n(1200.0 * g.h / g.w.max(g.h)),
+        n(g.w),
+        n(g.h)
     );
-    let _ = writeln!(o, r#"<rect width="{}" height="{}" fill="white"/>"#, n(w), n(h));
-    let (sw, fs_title) = (0.25 * unit, 4.0 * unit);
+    let _ = writeln!(o, r#"<rect width="{}" height="{}" fill="white"/>"#, n(g.w), n(g.h));
     // A panel's frame: the model's box corner at (0, 0), y down.
+    let all = g.all;
     let f = move |x: f64, y: f64| [x - all[0][0], all[1][1] - y];
-    // Every layer but the last once in grey, for the later panels to show as placed.
+    placed_defs(&mut o, designed, &layers, &g, &f);
+    let guide = Steps { designed, printed: &printed, g: &g, f: &f };
+    for (k, layer) in layers.iter().enumerate() {
+        guide.step(&mut o, k, layer);
+    }
+    guide.legend(&mut o, &layers);
+    o.push_str("</svg>\n");
+    o
+}
+
+/// The assembly guide's layout (model mm).
+struct Guide {
+    /// The bounding box of all footprints.
+    all: [Pt; 2],
+    /// The model's width and depth.
+    mw: f64,
+    /// 1 % of the model's size, for strokes and text.
+    unit: f64,
+    /// The space between panels and a panel's title height.
+    gap: f64,
+    /// See `gap`.
+    title: f64,
+    /// Panels a row, and rows.
+    cols: usize,
+    /// See `cols`.
+    rows: usize,
+    /// A panel's width and height with its gap and title.
+    cw: f64,
+    /// See `cw`.
+    ch: f64,
+    /// The picture's width and height.
+    w: f64,
+    /// See `w`.
+    h: f64,
+    /// The stroke width and the title font size.
+    sw: f64,
+    /// See `sw`.
+    fs_title: f64,
+}
+
+impl Guide {
+    /// The layout of `designed`'s guide in `steps` panels (at most three a
+    /// row) above the legend.
+    fn new(designed: &Designed, steps: usize) -> Guide {
+        let all = points_bbox(designed.pieces.iter().flat_map(|p| {
+            p.footprint.0.iter().flat_map(|q| q.exterior().0.iter().map(|c| [c.x, c.y])).collect::<Vec<_>>()
+        }))
+        .unwrap_or([[0.0, 0.0], [100.0, 100.0]]);
+        let (mw, mh) = ((all[1][0] - all[0][0]).max(1.0), (all[1][1] - all[0][1]).max(1.0));
+        let unit = mw.max(mh) / 100.0;
+        let (gap, title) = (6.0 * unit, 7.0 * unit);
+        let cols = steps.clamp(1, 3);
+        let rows = steps.div_ceil(cols).max(1);
+        let (cw, ch) = (mw + gap, mh + gap + title);
+        let legend_h = (steps as f64 + 1.5) * 6.0 * unit + gap;
+        let (w, h) = (cols as f64 * cw + gap, rows as f64 * ch + gap + legend_h);
+        let (sw, fs_title) = (0.25 * unit, 4.0 * unit);
+        Guide { all, mw, unit, gap, title, cols, rows, cw, ch, w, h, sw, fs_title }
+    }
+}
+
+/// Every layer but the last once in grey, for the later panels to show as placed.
+fn placed_defs(o: &mut String, designed: &Designed, layers: &[String], g: &Guide, f: &dyn Fn(f64, f64) -> Pt) {
     o.push_str("<defs>\n");
     for (k, layer) in layers.iter().enumerate().take(layers.len().saturating_sub(1)) {
-        let _ = writeln!(o, r##"<g id="placed-{}" fill="#e6e6e6" stroke="#bbbbbb" stroke-width="{}">"##, k + 1, n(sw));
+        let _ =
+            writeln!(o, r##"<g id="placed-{}" fill="#e6e6e6" stroke="#bbbbbb" stroke-width="{}">"##, k + 1, n(g.sw));
         for p in designed.pieces.iter().filter(|p| &p.layer == layer) {
-            let _ = writeln!(o, r#"<path d="{}" fill-rule="evenodd"/>"#, path_d(&p.footprint, &f));
+            let _ = writeln!(o, r#"<path d="{}" fill-rule="evenodd"/>"#, path_d(&p.footprint, f));
         }
         o.push_str("</g>\n");
     }
     o.push_str("</defs>\n");
-    for (k, layer) in layers.iter().enumerate() {
-        let (ox, oy) = (gap + (k % cols) as f64 * cw, gap + (k / cols) as f64 * ch + title);
-        let mine: Vec<_> = designed.pieces.iter().filter(|p| &p.layer == layer).collect();
+}
+
+/// What drawing the guide's steps needs.
+struct Steps<'a> {
+    designed: &'a Designed,
+    /// The codes of the pieces in some session.
+    printed: &'a BTreeSet<&'a str>,
+    g: &'a Guide,
+    /// Model mm to a panel's frame.
+    f: &'a dyn Fn(f64, f64) -> Pt,
+}
+
+impl Steps<'_> {
+    /// The panel of step `k + 1`, placing `layer`: its title, the steps
+    /// before in grey, the layer's pieces and their codes.
+    fn step(&self, o: &mut String, k: usize, layer: &str) {
+        let (g, f) = (self.g, self.f);
+        let unit = g.unit;
+        let (ox, oy) = (g.gap + (k % g.cols) as f64 * g.cw, g.gap + (k / g.cols) as f64 * g.ch + g.title);
+        let mine: Vec<_> = self.designed.pieces.iter().filter(|p| p.layer == layer).collect();
         let _ = writeln!(o, r#"<g id="step-{}" transform="translate({} {})">"#, k + 1, n(ox), n(oy));
         let material = mine.first().map(|p| p.material.as_str()).unwrap_or("");
-        let head = if material == layer.as_str() {
+        let head = if material == layer {
             format!("Step {}: {layer}", k + 1)
         } else {
             format!("Step {}: {layer} ({material})", k + 1)
         };
-        let fit = (mw / (0.62 * head.chars().count() as f64)).min(fs_title);
-        text_left(&mut o, [0.0, -1.5 * unit], fit, "black", &head);
+        let fit = (g.mw / (0.62 * head.chars().count() as f64)).min(g.fs_title);
+        text_left(o, [0.0, -1.5 * unit], fit, "black", &head);
         for j in 0..k {
             let _ = writeln!(o, r##"<use href="#placed-{}"/>"##, j + 1);
         }
-        // Pillars stand where the shells will go: show their outlines.
         if layer == landscaper_design::PILLAR_LAYER {
-            for p in designed.pieces.iter().filter(|p| p.kind == landscaper_design::PieceKind::Shell) {
-                let _ = writeln!(
-                    o,
-                    r##"<path d="{}" fill="none" fill-rule="evenodd" stroke="#999999" stroke-width="{}" stroke-dasharray="{} {}"/>"##,
-                    path_d(&p.footprint, &f),
-                    n(sw),
-                    n(unit),
-                    n(unit)
-                );
-            }
+            self.shell_outlines(o);
         }
         for p in &mine {
-            let dash = if printed.contains(p.code.as_str()) {
+            let dash = if self.printed.contains(p.code.as_str()) {
                 String::new()
             } else {
                 format!(r#" stroke-dasharray="{} {}""#, n(unit), n(unit))
@@ -285,47 +360,67 @@ pub fn assembly_svg(designed: &Designed, packed: &Packed) -> String {
             let _ = writeln!(
                 o,
                 r#"<path d="{}" fill="{}" fill-opacity="0.55" fill-rule="evenodd" stroke="{}" stroke-width="{}"{dash}/>"#,
-                path_d(&p.footprint, &f),
+                path_d(&p.footprint, f),
                 hex(p.color),
                 hex(dark(p.color)),
-                n(sw * 2.0)
+                n(g.sw * 2.0)
             );
         }
         for p in &mine {
             let (c, r) = label_point(&p.footprint);
-            text(&mut o, f(c[0], c[1]), font_size(&p.code, r, 0.6 * unit, 4.0 * unit), "black", &p.code);
+            text(o, f(c[0], c[1]), font_size(&p.code, r, 0.6 * unit, 4.0 * unit), "black", &p.code);
         }
         o.push_str("</g>\n");
     }
-    // The legend.
-    let ly = gap + rows as f64 * ch;
-    let _ = writeln!(o, r#"<g id="legend">"#);
-    text_left(&mut o, [gap, ly + 4.0 * unit], fs_title, "black", "Assembly: place the steps in order");
-    for (k, layer) in layers.iter().enumerate() {
-        let mine: Vec<_> = designed.pieces.iter().filter(|p| &p.layer == layer).collect();
-        let Some(first) = mine.first() else { continue };
-        let y = ly + (k as f64 + 1.5) * 6.0 * unit;
-        let _ = writeln!(
-            o,
-            r#"<rect x="{}" y="{}" width="{}" height="{}" fill="{}" stroke="{}" stroke-width="{}"/>"#,
-            n(gap),
-            n(y),
-            n(4.0 * unit),
-            n(4.0 * unit),
-            hex(first.color),
-            hex(dark(first.color)),
-            n(sw)
-        );
-        let left_out = mine.iter().filter(|p| !printed.contains(p.code.as_str())).count();
-        let note = if left_out > 0 { format!(", {left_out} not printed (dashed)") } else { String::new() };
-        text_left(
-            &mut o,
-            [gap + 6.0 * unit, y + 3.3 * unit],
-            3.5 * unit,
-            "black",
-            &format!("{}. {layer}: {}, {} pieces{note}", k + 1, first.material, mine.len()),
-        );
+
+    /// The shells' outlines, dashed: the pillars stand where they will go.
+    fn shell_outlines(&self, o: &mut String) {
+        let (g, f) = (self.g, self.f);
+        for p in self.designed.pieces.iter().filter(|p| p.kind == landscaper_design::PieceKind::Shell) {
+            let _ = writeln!(
+                o,
+                r##"<path d="{}" fill="none" fill-rule="evenodd" stroke="#999999" stroke-width="{}" stroke-dasharray="{} {}"/>"##,
+                path_d(&p.footprint, f),
+                n(g.sw),
+                n(g.unit),
+                n(g.unit)
+            );
+        }
     }
-    o.push_str("</g>\n</svg>\n");
-    o
+
+    /// The legend below the panels: per step its colour, layer, material
+    /// and pieces.
+    fn legend(&self, o: &mut String, layers: &[String]) {
+        let g = self.g;
+        let (gap, unit) = (g.gap, g.unit);
+        let ly = gap + g.rows as f64 * g.ch;
+        let _ = writeln!(o, r#"<g id="legend">"#);
+        text_left(o, [gap, ly + 4.0 * unit], g.fs_title, "black", "Assembly: place the steps in order");
+        for (k, layer) in layers.iter().enumerate() {
+            let mine: Vec<_> = self.designed.pieces.iter().filter(|p| &p.layer == layer).collect();
+            let Some(first) = mine.first() else { continue };
+            let y = ly + (k as f64 + 1.5) * 6.0 * unit;
+            let _ = writeln!(
+                o,
+                r#"<rect x="{}" y="{}" width="{}" height="{}" fill="{}" stroke="{}" stroke-width="{}"/>"#,
+                n(gap),
+                n(y),
+                n(4.0 * unit),
+                n(4.0 * unit),
+                hex(first.color),
+                hex(dark(first.color)),
+                n(g.sw)
+            );
+            let left_out = mine.iter().filter(|p| !self.printed.contains(p.code.as_str())).count();
+            let note = if left_out > 0 { format!(", {left_out} not printed (dashed)") } else { String::new() };
+            text_left(
+                o,
+                [gap + 6.0 * unit, y + 3.3 * unit],
+                3.5 * unit,
+                "black",
+                &format!("{}. {layer}: {}, {} pieces{note}", k + 1, first.material, mine.len()),
+            );
+        }
+        o.push_str("</g>\n");
+    }
 }

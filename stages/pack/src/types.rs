@@ -28,7 +28,7 @@ pub struct Session {
     pub material: String,
     /// The material's colour (sRGB).
     pub color: [u8; 3],
-    /// File name stem, e.g. `01-pla-blue` (see [`crate::files::file_stem`]).
+    /// File name stem, e.g. `01-pla-blue`: the two-digit index and the material's slug.
     pub file_stem: String,
     /// The pieces on the plate, in placement order.
     pub placements: Vec<Placement>,

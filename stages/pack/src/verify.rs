@@ -4,11 +4,9 @@
 use geo::{Area, BooleanOps};
 use geo_types::MultiPolygon;
 
-use crate::geom::{bbox, Pt};
-use crate::place::{Plate, Printable, TOL};
+use crate::plate::{Plate, Printable, TOL};
 use crate::{PackParams, Packed};
-
-type Seg = [Pt; 2];
+use landscaper_geom::{bbox, point_in_multipolygon, points_bbox, segment_distance2, Pt, Seg};
 
 fn segments(mp: &MultiPolygon<f64>) -> Vec<Seg> {
     mp.0.iter()
@@ -17,56 +15,19 @@ fn segments(mp: &MultiPolygon<f64>) -> Vec<Seg> {
         .collect()
 }
 
-fn seg_box(s: &Seg) -> [Pt; 2] {
-    [[s[0][0].min(s[1][0]), s[0][1].min(s[1][1])], [s[0][0].max(s[1][0]), s[0][1].max(s[1][1])]]
-}
-
 fn near(a: &[Pt; 2], b: &[Pt; 2], d: f64) -> bool {
     (0..2).all(|k| a[0][k] <= b[1][k] + d && b[0][k] <= a[1][k] + d)
 }
 
-fn pt_seg_d2(p: Pt, s: &Seg) -> f64 {
-    let (d, w) = ([s[1][0] - s[0][0], s[1][1] - s[0][1]], [p[0] - s[0][0], p[1] - s[0][1]]);
-    let l2 = d[0] * d[0] + d[1] * d[1];
-    let t = if l2 > 0.0 { ((w[0] * d[0] + w[1] * d[1]) / l2).clamp(0.0, 1.0) } else { 0.0 };
-    let (ex, ey) = (w[0] - t * d[0], w[1] - t * d[1]);
-    ex * ex + ey * ey
-}
-
-/// The squared distance between two segments.
-fn seg_d2(a: &Seg, b: &Seg) -> f64 {
-    let o = |p: Pt, q: Pt, r: Pt| (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]);
-    let (o1, o2) = (o(a[0], a[1], b[0]), o(a[0], a[1], b[1]));
-    let (o3, o4) = (o(b[0], b[1], a[0]), o(b[0], b[1], a[1]));
-    if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
-        return 0.0;
-    }
-    pt_seg_d2(a[0], b).min(pt_seg_d2(a[1], b)).min(pt_seg_d2(b[0], a)).min(pt_seg_d2(b[1], a))
-}
-
-/// Whether `p` is inside `mp` (even-odd over all rings).
-fn inside(p: Pt, mp: &MultiPolygon<f64>) -> bool {
-    let mut odd = false;
-    for s in segments(mp) {
-        if (s[0][1] > p[1]) != (s[1][1] > p[1]) {
-            let x = s[0][0] + (p[1] - s[0][1]) / (s[1][1] - s[0][1]) * (s[1][0] - s[0][0]);
-            if x > p[0] {
-                odd = !odd;
-            }
-        }
-    }
-    odd
-}
-
 /// The bounding box of a multipolygon's exterior points.
 fn mp_box(mp: &MultiPolygon<f64>) -> Option<[Pt; 2]> {
-    bbox(mp.0.iter().flat_map(|p| p.exterior().0.iter().map(|c| [c.x, c.y])))
+    points_bbox(mp.0.iter().flat_map(|p| p.exterior().0.iter().map(|c| [c.x, c.y])))
 }
 
 /// Whether `a` and `b` are at least `gap` apart (mm; no overlap, and the
 /// boundaries at least `gap` from each other), exactly on the polygons.
 /// For `gap` 0 the test is that they do not overlap (touching is fine).
-pub fn apart(a: &MultiPolygon<f64>, b: &MultiPolygon<f64>, gap: f64) -> bool {
+pub(crate) fn apart(a: &MultiPolygon<f64>, b: &MultiPolygon<f64>, gap: f64) -> bool {
     let (Some(ba), Some(bb)) = (mp_box(a), mp_box(b)) else { return true };
     if !near(&ba, &bb, gap) {
         return true;
@@ -75,13 +36,13 @@ pub fn apart(a: &MultiPolygon<f64>, b: &MultiPolygon<f64>, gap: f64) -> bool {
         return a.intersection(b).unsigned_area() < 1e-6;
     }
     let sa: Vec<(Seg, [Pt; 2])> =
-        segments(a).into_iter().map(|s| (s, seg_box(&s))).filter(|(_, x)| near(x, &bb, gap)).collect();
+        segments(a).into_iter().map(|s| (s, bbox(&s))).filter(|(_, x)| near(x, &bb, gap)).collect();
     let sb: Vec<(Seg, [Pt; 2])> =
-        segments(b).into_iter().map(|s| (s, seg_box(&s))).filter(|(_, x)| near(x, &ba, gap)).collect();
+        segments(b).into_iter().map(|s| (s, bbox(&s))).filter(|(_, x)| near(x, &ba, gap)).collect();
     let g2 = gap * gap;
     for (s, x) in &sa {
         for (t, y) in &sb {
-            if near(x, y, gap) && seg_d2(s, t) < g2 {
+            if near(x, y, gap) && segment_distance2(s, t) < g2 {
                 return false;
             }
         }
@@ -91,7 +52,8 @@ pub fn apart(a: &MultiPolygon<f64>, b: &MultiPolygon<f64>, gap: f64) -> bool {
     let firsts = |mp: &MultiPolygon<f64>| -> Vec<Pt> {
         mp.0.iter().filter_map(|p| p.exterior().0.first()).map(|c| [c.x, c.y]).collect()
     };
-    !(firsts(a).into_iter().any(|p| inside(p, b)) || firsts(b).into_iter().any(|p| inside(p, a)))
+    !(firsts(a).into_iter().any(|p| point_in_multipolygon(p, b))
+        || firsts(b).into_iter().any(|p| point_in_multipolygon(p, a)))
 }
 
 /// Whether the footprint (bed coordinates) lies in the printable area.
@@ -99,7 +61,7 @@ pub fn in_printable(fp: &MultiPolygon<f64>, params: &PackParams) -> bool {
     let plate = Plate::new(params);
     let pts = fp.0.iter().flat_map(|p| p.exterior().0.iter().map(|c| [c.x, c.y]));
     match plate.area {
-        Printable::Rect(x0, y0, w, d) => bbox(pts).is_none_or(|b| {
+        Printable::Rect(x0, y0, w, d) => points_bbox(pts).is_none_or(|b| {
             b[0][0] >= x0 - TOL && b[0][1] >= y0 - TOL && b[1][0] <= x0 + w + TOL && b[1][1] <= y0 + d + TOL
         }),
         Printable::Circle(cx, cy, rad) => pts.into_iter().all(|p| (p[0] - cx).hypot(p[1] - cy) <= rad + TOL),

@@ -129,7 +129,7 @@ fn assembly_png_renders() {
     // Width and height from the IHDR chunk: the longer side is the promised size.
     let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
     let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
-    assert_eq!(w.max(h), landscaper_pack::png::ASSEMBLY_PX);
+    assert_eq!(w.max(h), landscaper_pack::ASSEMBLY_PX);
     assert!(assembly_png("not svg").is_err());
 }
 

@@ -22,11 +22,11 @@ use crate::geom::Pt;
 
 /// Components smaller than this (in cell units) are numerical slivers from
 /// grid lines through vertices and are not counted.
-pub const SLIVER: f64 = 1e-9;
+pub(crate) const SLIVER: f64 = 1e-9;
 
 /// A layer prepared for the cost evaluation at one rotation: coordinates in
 /// cell units, before the translation is subtracted.
-pub struct Prepared {
+pub(crate) struct Prepared {
     /// Polygons as rings (outer counter-clockwise first, then clockwise holes).
     pub polys: Vec<Vec<Vec<Pt>>>,
     /// Signed area of every ring, in cell units, `[poly][ring]`.
@@ -37,7 +37,7 @@ pub struct Prepared {
 
 /// The result of one evaluation.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Cost {
+pub(crate) struct Cost {
     /// `Σ 1/a_i`.
     pub cost: f64,
     /// The number of components counted.
@@ -119,119 +119,194 @@ fn cell_of(p: Pt) -> [i32; 2] {
     [p[0].floor() as i32, p[1].floor() as i32]
 }
 
-/// Evaluates the configuration with translation `t` (cell units).
-pub fn cost(prep: &Prepared, t: Pt) -> Cost {
-    let mut frags: Vec<Frag> = Vec::new();
-    let mut pts: Vec<Pt> = Vec::new();
-    // Rings inside one cell: (cell, poly, ring).
-    let mut closed: Vec<([i32; 2], usize, usize)> = Vec::new();
-    let mut params: Vec<f64> = Vec::with_capacity(8);
+/// A ring that stays inside one cell: (cell, polygon, ring).
+type Closed = ([i32; 2], usize, usize);
 
+/// Evaluates the configuration with translation `t` (cell units).
+pub(crate) fn cost(prep: &Prepared, t: Pt) -> Cost {
+    let mut w = Walk { frags: Vec::new(), pts: Vec::new(), closed: Vec::new(), params: Vec::with_capacity(8) };
     for (pi, poly) in prep.polys.iter().enumerate() {
         for (ri, ring) in poly.iter().enumerate() {
-            let n = ring.len();
-            let u = |k: usize| {
-                let p = ring[k % n];
-                [p[0] - t[0], p[1] - t[1]]
-            };
-            // Sub-segments of all edges with their cells, lazily: the walk
-            // starts at the first crossing and goes once around.
-            let mut cur: Option<[i32; 2]> = None;
-            let mut start: Option<(usize, usize)> = None; // (edge, sub-segment)
-            let mut frag: Option<Frag> = None;
-            let mut done = false;
-            let mut k = 0usize;
-            while !done && k < 2 * n + 1 {
-                let a = u(k);
-                let b = u(k + 1);
-                params.clear();
-                for ax in 0..2 {
-                    let (lo, hi) = (a[ax].min(b[ax]), a[ax].max(b[ax]));
-                    let mut g = lo.floor() + 1.0;
-                    while g < hi {
-                        let s = (g - a[ax]) / (b[ax] - a[ax]);
-                        if s > 0.0 && s < 1.0 {
-                            params.push(s);
-                        }
-                        g += 1.0;
-                    }
-                }
-                params.sort_by(|x, y| x.total_cmp(y));
-                let m = params.len() + 1;
-                for sub in 0..m {
-                    let s0 = if sub == 0 { 0.0 } else { params[sub - 1] };
-                    let s1 = if sub + 1 == m { 1.0 } else { params[sub] };
-                    let lerp = |s: f64| [a[0] + (b[0] - a[0]) * s, a[1] + (b[1] - a[1]) * s];
-                    let c = cell_of(lerp(0.5 * (s0 + s1)));
-                    let p0 = lerp(s0);
-                    match cur {
-                        Some(cc) if cc != c => {
-                            // Crossing at p0 from cc to c.
-                            if let Some(mut f) = frag.take() {
-                                let e = snap(p0, cc, c, cc);
-                                let last = local(pts[pts.len() - 1], cc);
-                                f.area2 += cross(last, e);
-                                f.s_out = perim(e);
-                                pts.push([e[0] + cc[0] as f64, e[1] + cc[1] as f64]);
-                                f.pts.end = pts.len();
-                                frags.push(f);
-                            }
-                            if start == Some((k % n, sub)) {
-                                done = true;
-                                break;
-                            }
-                            if start.is_none() {
-                                start = Some((k % n, sub));
-                            }
-                            let e = snap(p0, cc, c, c);
-                            let first = pts.len();
-                            pts.push([e[0] + c[0] as f64, e[1] + c[1] as f64]);
-                            frag = Some(Frag {
-                                cell: c,
-                                poly: pi,
-                                s_in: perim(e),
-                                s_out: 0.0,
-                                area2: 0.0,
-                                pts: first..first,
-                            });
-                        }
-                        _ => {}
-                    }
-                    cur = Some(c);
-                    // Extend the open fragment to the end of this sub-segment.
-                    if let Some(f) = frag.as_mut() {
-                        if sub + 1 < m {
-                            continue; // the next sub-segment starts with a crossing
-                        }
-                        let last = local(pts[pts.len() - 1], c);
-                        let q = local(b, c);
-                        f.area2 += cross(last, q);
-                        pts.push(b);
-                    }
-                }
-                if start.is_none() && k + 1 >= n {
-                    // Went once around without a crossing.
-                    if let Some(c) = cur {
-                        closed.push((c, pi, ri));
-                    }
-                    done = true;
-                }
-                k += 1;
-            }
+            w.ring(ring, pi, ri, t);
         }
     }
-    assemble(prep, &frags, &pts, &closed, t)
+    assemble(prep, &w.frags, &w.pts, &w.closed, t)
+}
+
+/// What walking the rings collects.
+struct Walk {
+    /// The fragments, each inside one cell.
+    frags: Vec<Frag>,
+    /// The fragments' points (grid coordinates).
+    pts: Vec<Pt>,
+    /// The rings inside one cell.
+    closed: Vec<Closed>,
+    /// Scratch: where the current edge crosses grid lines.
+    params: Vec<f64>,
+}
+
+/// Where the walk of one ring is.
+struct RingWalk {
+    /// The cell of the last sub-segment.
+    cur: Option<[i32; 2]>,
+    /// The first crossing: (edge, sub-segment).
+    start: Option<(usize, usize)>,
+    /// The fragment being walked.
+    frag: Option<Frag>,
+}
+
+impl Walk {
+    /// Walks one ring once around from its first crossing, splitting it into
+    /// fragments, or records it as closed in one cell.
+    fn ring(&mut self, ring: &[Pt], pi: usize, ri: usize, t: Pt) {
+        let n = ring.len();
+        let u = |k: usize| {
+            let p = ring[k % n];
+            [p[0] - t[0], p[1] - t[1]]
+        };
+        // Sub-segments of all edges with their cells, lazily: the walk
+        // starts at the first crossing and goes once around.
+        let mut st = RingWalk { cur: None, start: None, frag: None };
+        let mut done = false;
+        let mut k = 0usize;
+        while !done && k < 2 * n + 1 {
+            let a = u(k);
+            let b = u(k + 1);
+            self.split_at_grid(a, b);
+            done = self.edge(&mut st, a, b, k % n, pi);
+            if st.start.is_none() && k + 1 >= n {
+                // Went once around without a crossing.
+                if let Some(c) = st.cur {
+                    self.closed.push((c, pi, ri));
+                }
+                done = true;
+            }
+            k += 1;
+        }
+    }
+
+    /// The parameters in `(0, 1)` where the edge `a → b` crosses grid lines,
+    /// sorted, into `self.params`.
+    fn split_at_grid(&mut self, a: Pt, b: Pt) {
+        self.params.clear();
+        for ax in 0..2 {
+            let (lo, hi) = (a[ax].min(b[ax]), a[ax].max(b[ax]));
+            let mut g = lo.floor() + 1.0;
+            while g < hi {
+                let s = (g - a[ax]) / (b[ax] - a[ax]);
+                if s > 0.0 && s < 1.0 {
+                    self.params.push(s);
+                }
+                g += 1.0;
+            }
+        }
+        self.params.sort_by(|x, y| x.total_cmp(y));
+    }
+
+    /// Walks edge `e` (`a → b`, of polygon `pi`) sub-segment by sub-segment;
+    /// true when the walk is back at its first crossing.
+    fn edge(&mut self, st: &mut RingWalk, a: Pt, b: Pt, e: usize, pi: usize) -> bool {
+        let m = self.params.len() + 1;
+        for sub in 0..m {
+            let s0 = if sub == 0 { 0.0 } else { self.params[sub - 1] };
+            let s1 = if sub + 1 == m { 1.0 } else { self.params[sub] };
+            let lerp = |s: f64| [a[0] + (b[0] - a[0]) * s, a[1] + (b[1] - a[1]) * s];
+            let c = cell_of(lerp(0.5 * (s0 + s1)));
+            let p0 = lerp(s0);
+            if let Some(cc) = st.cur.filter(|&cc| cc != c) {
+                if self.crossing(st, p0, [cc, c], (e, sub), pi) {
+                    return true;
+                }
+            }
+            st.cur = Some(c);
+            // Extend the open fragment to the end of this sub-segment.
+            if let Some(f) = st.frag.as_mut() {
+                if sub + 1 < m {
+                    continue; // the next sub-segment starts with a crossing
+                }
+                let last = local(self.pts[self.pts.len() - 1], c);
+                let q = local(b, c);
+                f.area2 += cross(last, q);
+                self.pts.push(b);
+            }
+        }
+        false
+    }
+
+    /// The ring crosses at `p0` from cell `cells[0]` into `cells[1]`: closes
+    /// the open fragment and opens the next one, unless the walk is back at
+    /// its first crossing `at` (then true).
+    fn crossing(&mut self, st: &mut RingWalk, p0: Pt, cells: [[i32; 2]; 2], at: (usize, usize), pi: usize) -> bool {
+        let [cc, c] = cells;
+        if let Some(mut f) = st.frag.take() {
+            let e = snap(p0, cc, c, cc);
+            let last = local(self.pts[self.pts.len() - 1], cc);
+            f.area2 += cross(last, e);
+            f.s_out = perim(e);
+            self.pts.push([e[0] + cc[0] as f64, e[1] + cc[1] as f64]);
+            f.pts.end = self.pts.len();
+            self.frags.push(f);
+        }
+        if st.start == Some(at) {
+            return true;
+        }
+        if st.start.is_none() {
+            st.start = Some(at);
+        }
+        let e = snap(p0, cc, c, c);
+        let first = self.pts.len();
+        self.pts.push([e[0] + c[0] as f64, e[1] + c[1] as f64]);
+        st.frag = Some(Frag { cell: c, poly: pi, s_in: perim(e), s_out: 0.0, area2: 0.0, pts: first..first });
+        false
+    }
+}
+
+/// The fragments and how they link into cycles.
+struct Links<'a> {
+    frags: &'a [Frag],
+    pts: &'a [Pt],
+    /// The fragments by cell, then by entry.
+    order: Vec<usize>,
+    /// `next[f]` = the fragment the component's boundary continues with.
+    next: Vec<usize>,
+}
+
+/// One cut component: (cell, poly, area, fragments).
+struct Cycle {
+    cell: [i32; 2],
+    poly: usize,
+    area: f64,
+    frags: Vec<usize>,
 }
 
 /// Links fragments into cycles, places holes, finds covered cells and sums
 /// `1/a` over the components.
-fn assemble(prep: &Prepared, frags: &[Frag], pts: &[Pt], closed: &[([i32; 2], usize, usize)], t: Pt) -> Cost {
+fn assemble(prep: &Prepared, frags: &[Frag], pts: &[Pt], closed: &[Closed], t: Pt) -> Cost {
+    let l = link(frags, pts);
+    let cycles = cycles(&l);
+    let (whole, mut areas) = whole_polygons(prep, closed);
+    let mut covered = covered_cells(prep, &l, t);
+    let cyc_area = place_holes(prep, &l, closed, &cycles, &whole, &mut covered, t);
+    areas.extend(cyc_area);
+    areas.extend(covered.iter().map(|c| c.1));
+    let mut out = Cost { cost: 0.0, pieces: 0 };
+    for a in areas {
+        if a > SLIVER {
+            out.cost += 1.0 / a;
+            out.pieces += 1;
+        }
+    }
+    out
+}
+
+/// Sorts the fragments by cell and entry and links each one's exit to the
+/// next entry counter-clockwise in its cell.
+fn link<'a>(frags: &'a [Frag], pts: &'a [Pt]) -> Links<'a> {
     let mut order: Vec<usize> = (0..frags.len()).collect();
     order.sort_by(|&a, &b| {
         let (fa, fb) = (&frags[a], &frags[b]);
         fa.cell.cmp(&fb.cell).then(fa.s_in.total_cmp(&fb.s_in))
     });
-    // next[f] = the fragment the component's boundary continues with.
     let mut next = vec![usize::MAX; frags.len()];
     let mut i = 0;
     while i < order.len() {
@@ -248,16 +323,15 @@ fn assemble(prep: &Prepared, frags: &[Frag], pts: &[Pt], closed: &[([i32; 2], us
         }
         i = j;
     }
-    // Cycles: (cell, poly, area, fragments).
-    struct Cycle {
-        cell: [i32; 2],
-        poly: usize,
-        area: f64,
-        frags: Vec<usize>,
-    }
+    Links { frags, pts, order, next }
+}
+
+/// The cycles of linked fragments with their areas, by cell and polygon.
+fn cycles(l: &Links) -> Vec<Cycle> {
+    let (frags, next) = (l.frags, &l.next);
     let mut cycles: Vec<Cycle> = Vec::new();
     let mut seen = vec![false; frags.len()];
-    for &f0 in &order {
+    for &f0 in &l.order {
         if seen[f0] {
             continue;
         }
@@ -281,8 +355,11 @@ fn assemble(prep: &Prepared, frags: &[Frag], pts: &[Pt], closed: &[([i32; 2], us
         cycles.push(Cycle { cell: frags[f0].cell, poly: frags[f0].poly, area: 0.5 * area2, frags: members });
     }
     cycles.sort_by(|a, b| a.cell.cmp(&b.cell).then(a.poly.cmp(&b.poly)));
+    cycles
+}
 
-    // Whole polygons and covered cells.
+/// Which polygons lie inside one cell whole, and their areas.
+fn whole_polygons(prep: &Prepared, closed: &[Closed]) -> (Vec<bool>, Vec<f64>) {
     let mut whole = vec![false; prep.polys.len()];
     let mut areas: Vec<f64> = Vec::new();
     for &(_, p, r) in closed {
@@ -291,6 +368,13 @@ fn assemble(prep: &Prepared, frags: &[Frag], pts: &[Pt], closed: &[([i32; 2], us
             areas.push(prep.ring_area[p].iter().sum());
         }
     }
+    (whole, areas)
+}
+
+/// The cells crossed by no ring that lie inside the layer, sorted, each
+/// with its area (1, less the holes given to it later).
+fn covered_cells(prep: &Prepared, l: &Links, t: Pt) -> Vec<([i32; 2], f64)> {
+    let (frags, order) = (l.frags, &l.order);
     let cmin = cell_of([prep.bbox[0][0] - t[0], prep.bbox[0][1] - t[1]]);
     let cmax = cell_of([prep.bbox[1][0] - t[0], prep.bbox[1][1] - t[1]]);
     let mut covered: Vec<([i32; 2], f64)> = Vec::new();
@@ -310,8 +394,21 @@ fn assemble(prep: &Prepared, frags: &[Frag], pts: &[Pt], closed: &[([i32; 2], us
         }
         covered.sort_by_key(|a| a.0);
     }
+    covered
+}
 
-    // Holes to components.
+/// Gives every hole that stays inside one cell to the component of its
+/// polygon there that contains it (or to the covered cell); returns the
+/// cycles' areas with their holes.
+fn place_holes(
+    prep: &Prepared,
+    l: &Links,
+    closed: &[Closed],
+    cycles: &[Cycle],
+    whole: &[bool],
+    covered: &mut [([i32; 2], f64)],
+    t: Pt,
+) -> Vec<f64> {
     let mut cyc_area: Vec<f64> = cycles.iter().map(|c| c.area).collect();
     let mut shapes: Vec<Option<Vec<Pt>>> = vec![None; cycles.len()];
     for &(c, p, r) in closed {
@@ -338,9 +435,9 @@ fn assemble(prep: &Prepared, frags: &[Frag], pts: &[Pt], closed: &[([i32; 2], us
             for &y in &cand[..cand.len() - 1] {
                 let shape = shapes[y].get_or_insert_with(|| {
                     let cy = &cycles[y];
-                    cycle_shape(frags, pts, &cy.frags, &next, cy.cell)
+                    cycle_shape(l.frags, l.pts, &cy.frags, &l.next, cy.cell)
                 });
-                if point_in_ring(h, shape) {
+                if landscaper_geom::point_in_ring(h, shape) {
                     target = y;
                     break;
                 }
@@ -348,16 +445,7 @@ fn assemble(prep: &Prepared, frags: &[Frag], pts: &[Pt], closed: &[([i32; 2], us
         }
         cyc_area[target] += ha;
     }
-    areas.extend(cyc_area);
-    areas.extend(covered.iter().map(|c| c.1));
-    let mut out = Cost { cost: 0.0, pieces: 0 };
-    for a in areas {
-        if a > SLIVER {
-            out.cost += 1.0 / a;
-            out.pieces += 1;
-        }
-    }
-    out
+    cyc_area
 }
 
 fn pt_at(s: f64) -> Pt {
@@ -382,23 +470,6 @@ fn cycle_shape(frags: &[Frag], pts: &[Pt], members: &[usize], next: &[usize], c:
         walk_corners(frags[f].s_out, frags[next[f]].s_in, |q| out.push(off(q)));
     }
     out
-}
-
-/// Even-odd point-in-ring test.
-pub fn point_in_ring(p: Pt, ring: &[Pt]) -> bool {
-    let n = ring.len();
-    let mut inside = false;
-    for k in 0..n {
-        let a = ring[k];
-        let b = ring[(k + 1) % n];
-        if (a[1] > p[1]) != (b[1] > p[1]) {
-            let x = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
-            if x > p[0] {
-                inside = !inside;
-            }
-        }
-    }
-    inside
 }
 
 /// Where along a cell's top side the covered test probes. A point well inside

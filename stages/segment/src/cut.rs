@@ -8,7 +8,9 @@
 //! cell; its centroid tells which (a centroid of a set inside a convex cell
 //! is inside the cell).
 
-use crate::geom::{bbox, centroid, rings_area, Pt, Rings};
+use landscaper_geom::points_bbox;
+
+use crate::geom::{centroid, rings_area, Pt, Rings};
 use crate::search::Grid;
 use i_overlay::core::fill_rule::FillRule;
 use i_overlay::float::slice::FloatSlice;
@@ -16,7 +18,7 @@ use std::collections::BTreeMap;
 
 /// One piece straight from the cut, in the grid frame (mm).
 #[derive(Clone, Debug)]
-pub struct RawPiece {
+pub(crate) struct RawPiece {
     /// The cell it lies in.
     pub cell: [i32; 2],
     /// Its outline: outer ring then holes.
@@ -27,10 +29,10 @@ pub struct RawPiece {
 
 /// Cuts polygons given in model mm by the grid; pieces in the grid frame,
 /// sorted by cell, then by decreasing area.
-pub fn cut(polys: &[Rings], grid: &Grid) -> Vec<RawPiece> {
+pub(crate) fn cut(polys: &[Rings], grid: &Grid) -> Vec<RawPiece> {
     let shapes: Vec<Rings> =
         polys.iter().map(|p| p.iter().map(|r| r.iter().map(|&q| grid.to_grid(q)).collect()).collect()).collect();
-    let Some(b) = bbox(shapes.iter().flatten().flatten()) else {
+    let Some(b) = points_bbox(shapes.iter().flatten().flatten().copied()) else {
         return Vec::new();
     };
     let l = grid.cell_mm;
@@ -73,7 +75,7 @@ type Interval = (f64, f64, usize);
 
 /// Pairs of pieces (`a < b`) that share a stretch of a grid line of positive
 /// length, in ascending order. `cell_mm` is the cell side.
-pub fn adjacency(pieces: &[RawPiece], cell_mm: f64) -> Vec<(usize, usize)> {
+pub(crate) fn adjacency(pieces: &[RawPiece], cell_mm: f64) -> Vec<(usize, usize)> {
     let tol = 1e-7 * cell_mm.max(1.0);
     // (axis, line index) -> intervals (lo, hi, piece).
     let mut on_line: BTreeMap<(u8, i64), Vec<Interval>> = BTreeMap::new();

@@ -5,15 +5,15 @@
 //! hints (the grid's orientation) and every half degree; a circle compares
 //! the hull's minimum enclosing circle with the printable circle.
 
-use crate::geom::{Pt, Rot};
+use landscaper_geom::{enclosing_circle, points_bbox, Pt, Rot};
 use serde::{Deserialize, Serialize};
 
 /// Slack allowed by the fit test, mm (rounding of cut coordinates).
-pub const TOL: f64 = 1e-6;
+const TOL: f64 = 1e-6;
 
 /// The printable area: the bed less the margin along its edge.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Printable {
+pub(crate) enum Printable {
     /// Width (x) and depth (y) in mm.
     Rect(f64, f64),
     /// Diameter in mm.
@@ -32,31 +32,6 @@ pub struct Fit {
     pub offset: [f64; 2],
 }
 
-/// The convex hull, counter-clockwise, without collinear points (Andrew's
-/// monotone chain).
-pub fn hull(points: impl IntoIterator<Item = Pt>) -> Vec<Pt> {
-    let mut p: Vec<Pt> = points.into_iter().collect();
-    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let cross = |o: Pt, a: Pt, b: Pt| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-    let mut h: Vec<Pt> = Vec::with_capacity(2 * p.len());
-    for pass in 0..2 {
-        let start = h.len();
-        let iter: Box<dyn Iterator<Item = &Pt>> = if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
-        for &q in iter {
-            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= 0.0 {
-                h.pop();
-            }
-            h.push(q);
-        }
-        h.pop();
-    }
-    h
-}
-
 fn angles(hull: &[Pt], hints: &[f64]) -> Vec<f64> {
     let mut a: Vec<f64> = hints.to_vec();
     let n = hull.len();
@@ -71,71 +46,12 @@ fn angles(hull: &[Pt], hints: &[f64]) -> Vec<f64> {
 }
 
 fn extent(hull: &[Pt], theta: f64) -> [Pt; 2] {
-    let r = Rot::new(theta);
-    let mut b = [[f64::INFINITY; 2], [f64::NEG_INFINITY; 2]];
-    for &p in hull {
-        let q = r.apply(p);
-        for k in 0..2 {
-            b[0][k] = b[0][k].min(q[k]);
-            b[1][k] = b[1][k].max(q[k]);
-        }
-    }
-    b
-}
-
-/// The smallest circle containing the points: `(centre, radius)`.
-pub fn enclosing_circle(points: &[Pt]) -> (Pt, f64) {
-    if points.is_empty() {
-        return ([0.0, 0.0], 0.0);
-    }
-    // A fixed pseudo-random order keeps the expected linear time and the
-    // result deterministic.
-    let mut p = points.to_vec();
-    let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
-    for i in (1..p.len()).rev() {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        p.swap(i, (s % (i as u64 + 1)) as usize);
-    }
-    let d = |a: Pt, b: Pt| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
-    let two = |a: Pt, b: Pt| ([(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0], d(a, b) / 2.0);
-    let three = |a: Pt, b: Pt, c: Pt| {
-        let (bx, by, cx, cy) = (b[0] - a[0], b[1] - a[1], c[0] - a[0], c[1] - a[1]);
-        let den = 2.0 * (bx * cy - by * cx);
-        if den.abs() < 1e-300 {
-            // Collinear: the widest pair.
-            let cands = [two(a, b), two(a, c), two(b, c)];
-            return *cands.iter().max_by(|x, y| x.1.total_cmp(&y.1)).unwrap_or(&cands[0]);
-        }
-        let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
-        let ux = (cy * b2 - by * c2) / den;
-        let uy = (bx * c2 - cx * b2) / den;
-        ([a[0] + ux, a[1] + uy], (ux * ux + uy * uy).sqrt())
-    };
-    let eps = 1e-9;
-    let (mut c, mut r) = (p[0], 0.0);
-    for i in 1..p.len() {
-        if d(p[i], c) > r + eps {
-            c = p[i];
-            r = 0.0;
-            for j in 0..i {
-                if d(p[j], c) > r + eps {
-                    (c, r) = two(p[i], p[j]);
-                    for k in 0..j {
-                        if d(p[k], c) > r + eps {
-                            (c, r) = three(p[i], p[j], p[k]);
-                        }
-                    }
-                }
-            }
-        }
-    }
-    (c, r)
+    let r = Rot::radians(theta);
+    points_bbox(hull.iter().map(|&p| r.apply(p))).unwrap_or([[f64::INFINITY; 2], [f64::NEG_INFINITY; 2]])
 }
 
 /// Whether a convex hull fits the printable area (rotation allowed).
-pub fn fits(hull: &[Pt], area: Printable) -> bool {
+pub(crate) fn fits(hull: &[Pt], area: Printable) -> bool {
     match area {
         Printable::Circle(dia) => enclosing_circle(hull).1 * 2.0 <= dia + TOL,
         Printable::Rect(w, d) => angles(hull, &[0.0]).into_iter().any(|t| {
@@ -148,7 +64,7 @@ pub fn fits(hull: &[Pt], area: Printable) -> bool {
 /// Places a hull (model mm) on the bed: the fitting rotation with the most
 /// slack (hints first on ties), centred in the printable area. `None` when
 /// it does not fit.
-pub fn place(hull: &[Pt], area: Printable, margin: f64, hints: &[f64]) -> Option<Fit> {
+pub(crate) fn place(hull: &[Pt], area: Printable, margin: f64, hints: &[f64]) -> Option<Fit> {
     match area {
         Printable::Circle(dia) => {
             let (c, r) = enclosing_circle(hull);
@@ -156,7 +72,7 @@ pub fn place(hull: &[Pt], area: Printable, margin: f64, hints: &[f64]) -> Option
                 return None;
             }
             let theta = hints.first().copied().unwrap_or(0.0);
-            let c = Rot::new(theta).apply(c);
+            let c = Rot::radians(theta).apply(c);
             let centre = margin + dia / 2.0;
             Some(Fit { rotation: theta, offset: [centre - c[0], centre - c[1]] })
         }
@@ -184,15 +100,15 @@ mod tests {
     #[test]
     fn rotated_rectangle_fits_only_rotated() {
         // A 20 × 5 bar at 30°: does not fit axis-aligned in 21 × 6, but rotated.
-        let r = Rot::new(0.5);
+        let r = Rot::radians(0.5);
         let pts: Vec<Pt> = [[0.0, 0.0], [20.0, 0.0], [20.0, 5.0], [0.0, 5.0]].iter().map(|&p| r.apply(p)).collect();
-        let h = hull(pts);
+        let h = landscaper_geom::convex_hull(pts);
         assert!(fits(&h, Printable::Rect(21.0, 6.0)));
         assert!(fits(&h, Printable::Rect(6.0, 21.0)));
         assert!(!fits(&h, Printable::Rect(19.0, 6.0)));
         let f = place(&h, Printable::Rect(21.0, 6.0), 2.0, &[]).unwrap();
         for p in &h {
-            let q = Rot::new(f.rotation).apply(*p);
+            let q = Rot::radians(f.rotation).apply(*p);
             let q = [q[0] + f.offset[0], q[1] + f.offset[1]];
             assert!(q[0] >= 2.0 - 1e-6 && q[0] <= 23.0 + 1e-6);
             assert!(q[1] >= 2.0 - 1e-6 && q[1] <= 8.0 + 1e-6);

@@ -1,17 +1,16 @@
 //! Small geometry helpers shared by the modules: rings as point lists,
-//! signed areas, rotations, conversions to and from `geo_types`.
+//! signed areas, centroids, conversions to and from `geo_types`.
 
 use geo_types::{Coord, LineString, MultiPolygon, Polygon};
 
-/// A point in some 2D frame.
-pub type Pt = [f64; 2];
+pub(crate) use landscaper_geom::Pt;
 
 /// One polygon as rings of points, not closed (the last point is not the
 /// first): the outer ring first (counter-clockwise), then holes (clockwise).
-pub type Rings = Vec<Vec<Pt>>;
+pub(crate) type Rings = Vec<Vec<Pt>>;
 
 /// Twice the signed area of a ring (positive when counter-clockwise).
-pub fn ring_area2(ring: &[Pt]) -> f64 {
+pub(crate) fn ring_area2(ring: &[Pt]) -> f64 {
     let n = ring.len();
     if n < 3 {
         return 0.0;
@@ -28,12 +27,12 @@ pub fn ring_area2(ring: &[Pt]) -> f64 {
 }
 
 /// Signed area of a polygon given as rings (outer positive, holes negative).
-pub fn rings_area(rings: &[Vec<Pt>]) -> f64 {
+pub(crate) fn rings_area(rings: &[Vec<Pt>]) -> f64 {
     rings.iter().map(|r| ring_area2(r)).sum::<f64>() * 0.5
 }
 
 /// Total area of a multipolygon in the same units.
-pub fn multi_area(polys: &[Rings]) -> f64 {
+pub(crate) fn multi_area(polys: &[Rings]) -> f64 {
     polys.iter().map(|p| rings_area(p)).sum()
 }
 
@@ -48,7 +47,7 @@ fn ring_points(ls: &LineString<f64>) -> Vec<Pt> {
 
 /// Converts a multipolygon to rings, making outer rings counter-clockwise and
 /// holes clockwise, and dropping degenerate rings (fewer than 3 points).
-pub fn from_multi(mp: &MultiPolygon<f64>) -> Vec<Rings> {
+pub(crate) fn from_multi(mp: &MultiPolygon<f64>) -> Vec<Rings> {
     let mut out = Vec::with_capacity(mp.0.len());
     for p in &mp.0 {
         let mut outer = ring_points(p.exterior());
@@ -75,7 +74,7 @@ pub fn from_multi(mp: &MultiPolygon<f64>) -> Vec<Rings> {
 }
 
 /// Converts rings back to a `geo_types` polygon (rings closed).
-pub fn to_polygon(rings: &[Vec<Pt>]) -> Polygon<f64> {
+pub(crate) fn to_polygon(rings: &[Vec<Pt>]) -> Polygon<f64> {
     let ls = |r: &Vec<Pt>| {
         let mut c: Vec<Coord<f64>> = r.iter().map(|p| Coord { x: p[0], y: p[1] }).collect();
         if let Some(f) = c.first().copied() {
@@ -89,49 +88,13 @@ pub fn to_polygon(rings: &[Vec<Pt>]) -> Polygon<f64> {
 }
 
 /// Converts polygons as rings to a `geo_types` multipolygon.
-pub fn to_multi(polys: &[Rings]) -> MultiPolygon<f64> {
+pub(crate) fn to_multi(polys: &[Rings]) -> MultiPolygon<f64> {
     MultiPolygon(polys.iter().map(|p| to_polygon(p)).collect())
-}
-
-/// A rotation by an angle, with its inverse.
-#[derive(Clone, Copy, Debug)]
-pub struct Rot {
-    c: f64,
-    s: f64,
-}
-
-impl Rot {
-    /// The rotation by `angle` radians (counter-clockwise).
-    pub fn new(angle: f64) -> Rot {
-        Rot { c: angle.cos(), s: angle.sin() }
-    }
-    /// Rotates a point about the origin.
-    pub fn apply(&self, p: Pt) -> Pt {
-        [self.c * p[0] - self.s * p[1], self.s * p[0] + self.c * p[1]]
-    }
-    /// Rotates a point by the inverse rotation.
-    pub fn inverse(&self, p: Pt) -> Pt {
-        [self.c * p[0] + self.s * p[1], -self.s * p[0] + self.c * p[1]]
-    }
-}
-
-/// Bounding box `[min, max]` of points; `None` when empty.
-pub fn bbox<'a>(pts: impl IntoIterator<Item = &'a Pt>) -> Option<[Pt; 2]> {
-    let mut it = pts.into_iter();
-    let f = *it.next()?;
-    let mut b = [f, f];
-    for p in it {
-        b[0][0] = b[0][0].min(p[0]);
-        b[0][1] = b[0][1].min(p[1]);
-        b[1][0] = b[1][0].max(p[0]);
-        b[1][1] = b[1][1].max(p[1]);
-    }
-    Some(b)
 }
 
 /// Area-weighted centroid of a polygon's rings (holes subtract); falls back to
 /// the first point for degenerate polygons.
-pub fn centroid(rings: &[Vec<Pt>]) -> Pt {
+pub(crate) fn centroid(rings: &[Vec<Pt>]) -> Pt {
     let o = rings.first().and_then(|r| r.first()).copied().unwrap_or([0.0, 0.0]);
     let (mut a, mut cx, mut cy) = (0.0, 0.0, 0.0);
     for r in rings {
@@ -169,7 +132,7 @@ mod tests {
 
     #[test]
     fn rotation_roundtrip() {
-        let r = Rot::new(0.3);
+        let r = landscaper_geom::Rot::radians(0.3);
         let p = r.inverse(r.apply([1.5, -2.0]));
         assert!((p[0] - 1.5).abs() < 1e-14 && (p[1] + 2.0).abs() < 1e-14);
     }

@@ -23,7 +23,7 @@ pub struct SegmentOutput {
 
 /// Short unique layer codes: the first letter of the name, or more letters
 /// where that is taken (`base` → `B`, `buildings` → `BU`).
-pub fn layer_codes(names: &[&str]) -> Vec<String> {
+fn layer_codes(names: &[&str]) -> Vec<String> {
     let mut taken = BTreeSet::new();
     names
         .iter()
@@ -42,10 +42,10 @@ pub fn layer_codes(names: &[&str]) -> Vec<String> {
 
 /// The layers of a marked terrain: the base (the whole region) and, per
 /// class, the union of its visible feature submeshes.
-pub fn layers(t: &Terrain, tri: &Triangulated, m: &Marked) -> Vec<Layer> {
+pub(crate) fn layers(t: &Terrain, tri: &Triangulated, m: &Marked) -> Vec<Layer> {
     let mut per_class: Vec<Vec<Polygon<f64>>> = vec![Vec::new(); t.classes.len()];
     for s in m.submeshes.iter().filter(|s| (s.class as usize) < t.classes.len()) {
-        per_class[s.class as usize].extend(landscaper_mark::submesh::polygons(s, &tri.mesh).0);
+        per_class[s.class as usize].extend(landscaper_mark::polygons(s, &tri.mesh).0);
     }
     let mut names = vec!["base"];
     let mut areas = vec![MultiPolygon(vec![t.region.clone()])];
@@ -108,7 +108,7 @@ fn thin_cuts(
 /// Runs the segment stage: the layers with their parts narrower than their
 /// minimum width (`p.min_width_mm`) and their polygons smaller than
 /// `p.min_printable_area_mm2` given to a neighbour or removed (so no bed is
-/// cut for them; see [`eliminate`]), cut into pieces.
+/// cut for them; see `slivers.rs`), cut into pieces.
 pub fn run(
     t: &Terrain,
     tri: &Triangulated,

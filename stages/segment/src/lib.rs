@@ -19,10 +19,12 @@
 //! parts). A layer whose convex hull fits the bed less margin (rotation
 //! allowed) is not cut. Whole feature polygons below `min_printable_area_mm2`
 //! are dropped and counted.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
 mod cost;
 mod cut;
-pub mod fit;
+mod fit;
 mod geom;
 mod layers;
 mod merge;
@@ -31,7 +33,7 @@ mod slivers;
 mod svg;
 
 pub use fit::Fit;
-pub use layers::{layer_codes, layers, run, SegmentOutput};
+pub use layers::{run, SegmentOutput};
 pub use search::{rotations, Grid};
 pub use svg::svg;
 
@@ -41,7 +43,7 @@ use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::float::single::SingleFloatOverlay;
 use landscaper_model::config::Bed;
-use landscaper_model::progress::ProgressSink;
+use landscaper_model::ProgressSink;
 use serde::{Deserialize, Serialize};
 
 /// Format version of [`Segmented`]; bump when the output changes.
@@ -260,7 +262,7 @@ pub fn segment(layers: &[Layer], p: &SegParams, progress: &dyn ProgressSink) -> 
             .filter(|r| rings_area(r) >= p.min_printable_area_mm2.max(0.0) && rings_area(r) > 0.0)
             .collect();
         let dropped = n - keep.len();
-        let h = fit::hull(keep.iter().flat_map(|r| r[0].iter().copied()));
+        let h = landscaper_geom::convex_hull(keep.iter().flat_map(|r| r[0].iter().copied()));
         let whole = fit::fits(&h, area);
         if !whole {
             total += (search::rotations(p.rotations).len() * (p.translations as usize).pow(2)) as u64;
@@ -278,6 +280,7 @@ pub fn segment(layers: &[Layer], p: &SegParams, progress: &dyn ProgressSink) -> 
     Ok(Segmented { pieces, layers: summaries, cell_mm: cell })
 }
 
+/// Cuts (unless `whole`), merges and codes one layer.
 #[allow(clippy::too_many_arguments)]
 fn one_layer(
     li: usize,
@@ -292,24 +295,66 @@ fn one_layer(
 ) -> Result<(Vec<Piece>, LayerSummary), SegError> {
     let c2 = cell * cell;
     let total = geom::multi_area(polys);
-    let (grid, raw, cost, plain, configs) = if whole {
-        let grid = Grid { rotation: 0.0, translation: [0.0, 0.0], origin: [0.0, 0.0], cell_mm: cell };
-        let raw: Vec<cut::RawPiece> =
-            polys.iter().map(|r| cut::RawPiece { cell: [0, 0], rings: r.clone(), area: rings_area(r) }).collect();
-        let c: f64 = raw.iter().map(|r| c2 / r.area).sum();
-        (grid, raw, c, c, 0)
-    } else {
-        let best = search::search(polys, cell, p.rotations, p.translations, progress);
-        let raw = cut::cut(polys, &best.grid);
-        (best.grid, raw, best.cost, best.plain_cost, best.configurations)
-    };
-    let adj = if whole { Vec::new() } else { cut::adjacency(&raw, cell) };
-    let groups = merge::merge(&raw, &adj, area, p.min_piece_area_mm2);
+    let c = if whole { uncut(polys, cell) } else { cut_layer(polys, cell, p, progress) };
+    let adj = if whole { Vec::new() } else { cut::adjacency(&c.raw, cell) };
+    let groups = merge::merge(&c.raw, &adj, area, p.min_piece_area_mm2);
+    let raw = &c.raw;
     let first = [raw.iter().map(|r| r.cell[0]).min().unwrap_or(0), raw.iter().map(|r| r.cell[1]).min().unwrap_or(0)];
+    let out = build_pieces(li, l, &c, &groups, first, area, p.margin_mm)?;
+    let summary = summarise(l, whole, dropped, total / c2, &c, first, &out);
+    if dropped > 0 {
+        tracing::warn!(layer = %l.name, dropped, "dropped features smaller than the printable minimum");
+    }
+    Ok((out, summary))
+}
+
+/// A layer cut on its chosen grid.
+struct LayerCut {
+    /// The chosen grid.
+    grid: Grid,
+    /// The pieces of the cut.
+    raw: Vec<cut::RawPiece>,
+    /// `Σ 1/a_i` of the chosen grid, and of the plain one.
+    cost: f64,
+    /// See `cost`.
+    plain: f64,
+    /// Configurations searched.
+    configs: usize,
+}
+
+/// A layer that fits the bed as it is: every polygon one piece, no search.
+fn uncut(polys: &[Rings], cell: f64) -> LayerCut {
+    let c2 = cell * cell;
+    let grid = Grid { rotation: 0.0, translation: [0.0, 0.0], origin: [0.0, 0.0], cell_mm: cell };
+    let raw: Vec<cut::RawPiece> =
+        polys.iter().map(|r| cut::RawPiece { cell: [0, 0], rings: r.clone(), area: rings_area(r) }).collect();
+    let c: f64 = raw.iter().map(|r| c2 / r.area).sum();
+    LayerCut { grid, raw, cost: c, plain: c, configs: 0 }
+}
+
+/// Searches the best grid for a layer and cuts it there.
+fn cut_layer(polys: &[Rings], cell: f64, p: &SegParams, progress: &dyn ProgressSink) -> LayerCut {
+    let best = search::search(polys, cell, p.rotations, p.translations, progress);
+    let raw = cut::cut(polys, &best.grid);
+    LayerCut { grid: best.grid, raw, cost: best.cost, plain: best.plain_cost, configs: best.configurations }
+}
+
+/// The layer's final pieces, one per group of raw pieces, coded by their
+/// home cell (the cell of the largest member) counted from `first`.
+fn build_pieces(
+    li: usize,
+    l: &Layer,
+    c: &LayerCut,
+    groups: &[Vec<usize>],
+    first: [i32; 2],
+    area: fit::Printable,
+    margin_mm: f64,
+) -> Result<Vec<Piece>, SegError> {
+    let raw = &c.raw;
     let mut out: Vec<Piece> = Vec::with_capacity(groups.len());
     let mut last_home: Option<[i32; 2]> = None;
     let mut k = 0usize;
-    for members in &groups {
+    for members in groups {
         let big = members
             .iter()
             .copied()
@@ -325,49 +370,56 @@ fn one_layer(
             home[1] - first[1] + 1,
             if k == 0 { String::new() } else { letters(k) }
         );
-        let shapes = union(&raw, members);
+        let (shapes, grid) = (union(raw, members), &c.grid);
         let model: Vec<Rings> = shapes
             .iter()
             .map(|r| r.iter().map(|ring| ring.iter().map(|&q| grid.from_grid(q)).collect()).collect())
             .collect();
-        let h = fit::hull(model.iter().flat_map(|r| r[0].iter().copied()));
-        let fits = fit::place(&h, area, p.margin_mm, &[-grid.rotation, 0.0])
+        let h = landscaper_geom::convex_hull(model.iter().flat_map(|r| r[0].iter().copied()));
+        let fits = fit::place(&h, area, margin_mm, &[-grid.rotation, 0.0])
             .ok_or_else(|| SegError::DoesNotFit(code.clone()))?;
         let mut cells: Vec<[i32; 2]> = members.iter().map(|&m| raw[m].cell).collect();
         cells.sort_unstable();
         cells.dedup();
         out.push(Piece { code, layer: li, cells, area_mm2: geom::multi_area(&model), area: to_multi(&model), fits });
     }
-    let a = total / c2;
+    Ok(out)
+}
+
+/// What happened to one layer of `a` cells' area.
+fn summarise(
+    l: &Layer,
+    whole: bool,
+    dropped: usize,
+    a: f64,
+    c: &LayerCut,
+    first: [i32; 2],
+    out: &[Piece],
+) -> LayerSummary {
     let lower = if a > 0.0 { a.ceil().powi(2) / a } else { 0.0 };
     let summary = LayerSummary {
         name: l.name.clone(),
         area_cells: a,
         whole,
-        rotation: grid.rotation,
-        translation: grid.translation,
-        grid_origin: grid.origin,
+        rotation: c.grid.rotation,
+        translation: c.grid.translation,
+        grid_origin: c.grid.origin,
         first_cell: first,
-        cost,
-        plain_cost: plain,
+        cost: c.cost,
+        plain_cost: c.plain,
         lower_bound: lower,
-        cost_ratio: if lower > 0.0 { cost / lower } else { 1.0 },
-        pieces_before_merge: raw.len(),
+        cost_ratio: if lower > 0.0 { c.cost / lower } else { 1.0 },
+        pieces_before_merge: c.raw.len(),
         pieces: out.len(),
         smallest_piece_mm2: out.iter().map(|p| p.area_mm2).fold(f64::INFINITY, f64::min),
-        configurations: configs,
+        configurations: c.configs,
         dropped_components: dropped,
         thin_parts: 0,
         thin_mm2: 0.0,
         merged_parts: 0,
         merged_mm2: 0.0,
     };
-    let summary =
-        LayerSummary { smallest_piece_mm2: if out.is_empty() { 0.0 } else { summary.smallest_piece_mm2 }, ..summary };
-    if dropped > 0 {
-        tracing::warn!(layer = %l.name, dropped, "dropped features smaller than the printable minimum");
-    }
-    Ok((out, summary))
+    LayerSummary { smallest_piece_mm2: if out.is_empty() { 0.0 } else { summary.smallest_piece_mm2 }, ..summary }
 }
 
 /// The union of some raw pieces (grid frame); pieces of one cut share their

@@ -18,8 +18,9 @@
 //! piece only at a point, say).
 
 use crate::cut::RawPiece;
-use crate::fit::{fits, hull, Printable};
+use crate::fit::{fits, Printable};
 use crate::geom::Pt;
+use landscaper_geom::convex_hull as hull;
 use std::collections::BTreeSet;
 
 struct Group {
@@ -33,7 +34,30 @@ struct Group {
 
 /// The merged pieces as lists of raw piece indices (each sorted), ordered by
 /// the home cell (the cell of the largest member), then by decreasing area.
-pub fn merge(pieces: &[RawPiece], adj: &[(usize, usize)], area: Printable, min_piece_mm2: f64) -> Vec<Vec<usize>> {
+pub(crate) fn merge(
+    pieces: &[RawPiece],
+    adj: &[(usize, usize)],
+    area: Printable,
+    min_piece_mm2: f64,
+) -> Vec<Vec<usize>> {
+    let mut g = groups(pieces, adj);
+    merge_neighbours(&mut g, area);
+    group_small(&mut g, pieces, area, min_piece_mm2);
+    join_nearest(&mut g, pieces, area, min_piece_mm2);
+    let mut out: Vec<(usize, [i32; 2])> =
+        (0..g.len()).filter(|&i| g[i].alive).map(|i| (i, home(&g[i], pieces))).collect();
+    out.sort_by(|a, b| a.1.cmp(&b.1).then(g[b.0].area.total_cmp(&g[a.0].area)).then(a.0.cmp(&b.0)));
+    out.into_iter()
+        .map(|(i, _)| {
+            let mut m = g[i].members.clone();
+            m.sort_unstable();
+            m
+        })
+        .collect()
+}
+
+/// One group per raw piece, joined to the pieces it shares a cut with.
+fn groups(pieces: &[RawPiece], adj: &[(usize, usize)]) -> Vec<Group> {
     let mut g: Vec<Group> = pieces
         .iter()
         .enumerate()
@@ -50,6 +74,12 @@ pub fn merge(pieces: &[RawPiece], adj: &[(usize, usize)], area: Printable, min_p
         g[a].nbrs.insert(b);
         g[b].nbrs.insert(a);
     }
+    g
+}
+
+/// Smallest piece first, each absorbs its neighbours, smallest first, while
+/// the union fits.
+fn merge_neighbours(g: &mut [Group], area: Printable) {
     loop {
         let next = (0..g.len())
             .filter(|&i| g[i].alive && !g[i].done)
@@ -62,7 +92,7 @@ pub fn merge(pieces: &[RawPiece], adj: &[(usize, usize)], area: Printable, min_p
             for y in cand {
                 let h = hull(g[x].hull.iter().chain(&g[y].hull).copied());
                 if fits(&h, area) {
-                    absorb(&mut g, x, y, h);
+                    absorb(g, x, y, h);
                     absorbed = true;
                     break;
                 }
@@ -73,33 +103,42 @@ pub fn merge(pieces: &[RawPiece], adj: &[(usize, usize)], area: Printable, min_p
         }
         g[x].done = true;
     }
+}
 
-    // Group the small leftovers per home cell.
-    let home = |grp: &Group| {
-        let big = grp
-            .members
-            .iter()
-            .copied()
-            .max_by(|&a, &b| pieces[a].area.total_cmp(&pieces[b].area).then(b.cmp(&a)))
-            .unwrap_or(0);
-        pieces[big].cell
-    };
+/// The home cell of a group: the cell of its largest member.
+fn home(grp: &Group, pieces: &[RawPiece]) -> [i32; 2] {
+    let big = grp
+        .members
+        .iter()
+        .copied()
+        .max_by(|&a, &b| pieces[a].area.total_cmp(&pieces[b].area).then(b.cmp(&a)))
+        .unwrap_or(0);
+    pieces[big].cell
+}
+
+/// Groups the small leftovers per home cell, smallest first, while the
+/// group fits.
+fn group_small(g: &mut [Group], pieces: &[RawPiece], area: Printable, min_piece_mm2: f64) {
     let mut small: Vec<usize> = (0..g.len()).filter(|&i| g[i].alive && g[i].area < min_piece_mm2).collect();
-    small.sort_by(|&a, &b| home(&g[a]).cmp(&home(&g[b])).then(g[a].area.total_cmp(&g[b].area)).then(a.cmp(&b)));
+    small.sort_by(|&a, &b| {
+        home(&g[a], pieces).cmp(&home(&g[b], pieces)).then(g[a].area.total_cmp(&g[b].area)).then(a.cmp(&b))
+    });
     let mut open: Option<usize> = None;
     for &y in &small {
-        if let Some(x) = open.filter(|&x| home(&g[x]) == home(&g[y])) {
+        if let Some(x) = open.filter(|&x| home(&g[x], pieces) == home(&g[y], pieces)) {
             let h = hull(g[x].hull.iter().chain(&g[y].hull).copied());
             if fits(&h, area) {
-                absorb(&mut g, x, y, h);
+                absorb(g, x, y, h);
                 continue;
             }
         }
         open = Some(y);
     }
+}
 
-    // Still small (no fitting neighbour across a cut, no small companions):
-    // join the nearest piece of the same or a neighbouring cell that fits.
+/// Still small (no fitting neighbour across a cut, no small companions):
+/// joins the nearest piece of the same or a neighbouring cell that fits.
+fn join_nearest(g: &mut [Group], pieces: &[RawPiece], area: Printable, min_piece_mm2: f64) {
     let mut left: Vec<usize> = (0..g.len()).filter(|&i| g[i].alive && g[i].area < min_piece_mm2).collect();
     left.sort_by(|&a, &b| g[a].area.total_cmp(&g[b].area).then(a.cmp(&b)));
     for y in left {
@@ -121,26 +160,18 @@ pub fn merge(pieces: &[RawPiece], adj: &[(usize, usize)], area: Printable, min_p
         for (_, x) in cand {
             let h = hull(g[x].hull.iter().chain(&g[y].hull).copied());
             if fits(&h, area) {
-                absorb(&mut g, x, y, h);
+                absorb(g, x, y, h);
                 break;
             }
         }
     }
-
-    let mut out: Vec<(usize, [i32; 2])> = (0..g.len()).filter(|&i| g[i].alive).map(|i| (i, home(&g[i]))).collect();
-    out.sort_by(|a, b| a.1.cmp(&b.1).then(g[b.0].area.total_cmp(&g[a.0].area)).then(a.0.cmp(&b.0)));
-    out.into_iter()
-        .map(|(i, _)| {
-            let mut m = g[i].members.clone();
-            m.sort_unstable();
-            m
-        })
-        .collect()
 }
 
 /// Distance between the bounding boxes of two point sets (0 when they overlap).
 fn hull_gap(a: &[Pt], b: &[Pt]) -> f64 {
-    let (Some(p), Some(q)) = (crate::geom::bbox(a), crate::geom::bbox(b)) else {
+    let (Some(p), Some(q)) =
+        (landscaper_geom::points_bbox(a.iter().copied()), landscaper_geom::points_bbox(b.iter().copied()))
+    else {
         return f64::INFINITY;
     };
     let dx = (q[0][0] - p[1][0]).max(p[0][0] - q[1][0]).max(0.0);

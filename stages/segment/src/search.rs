@@ -1,8 +1,9 @@
 //! The exhaustive search over grid configurations (paper section 5.1.2).
 
 use crate::cost::{self, Prepared};
-use crate::geom::{bbox, Pt, Rings, Rot};
-use landscaper_model::progress::ProgressSink;
+use crate::geom::{Pt, Rings};
+use landscaper_geom::{points_bbox, Rot};
+use landscaper_model::ProgressSink;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -26,7 +27,7 @@ pub struct Grid {
 impl Grid {
     /// Model mm to grid mm: cell `(i, j)` is `[i·L, (i+1)·L) × [j·L, (j+1)·L)`.
     pub fn to_grid(&self, p: Pt) -> Pt {
-        let q = Rot::new(self.rotation).inverse(p);
+        let q = Rot::radians(self.rotation).inverse(p);
         [
             q[0] - self.origin[0] - self.translation[0] * self.cell_mm,
             q[1] - self.origin[1] - self.translation[1] * self.cell_mm,
@@ -38,7 +39,7 @@ impl Grid {
             q[0] + self.origin[0] + self.translation[0] * self.cell_mm,
             q[1] + self.origin[1] + self.translation[1] * self.cell_mm,
         ];
-        Rot::new(self.rotation).apply(p)
+        Rot::radians(self.rotation).apply(p)
     }
 }
 
@@ -53,7 +54,7 @@ pub fn rotations(d: u32) -> Vec<f64> {
 
 /// The outcome of the search.
 #[derive(Clone, Copy, Debug)]
-pub struct Best {
+pub(crate) struct Best {
     /// The chosen grid.
     pub grid: Grid,
     /// Its cost as evaluated by the search.
@@ -65,11 +66,11 @@ pub struct Best {
 }
 
 /// Prepares the layer in cell units for one rotation.
-pub fn prepare(polys: &[Rings], rotation: f64, cell: f64) -> (Prepared, Pt) {
-    let rot = Rot::new(rotation);
+pub(crate) fn prepare(polys: &[Rings], rotation: f64, cell: f64) -> (Prepared, Pt) {
+    let rot = Rot::radians(rotation);
     let rotated: Vec<Rings> =
         polys.iter().map(|p| p.iter().map(|r| r.iter().map(|&q| rot.inverse(q)).collect()).collect()).collect();
-    let b = bbox(rotated.iter().flatten().flatten()).unwrap_or([[0.0; 2]; 2]);
+    let b = points_bbox(rotated.iter().flatten().flatten().copied()).unwrap_or([[0.0; 2]; 2]);
     let o = b[0];
     let polys: Vec<Rings> = rotated
         .into_iter()
@@ -81,13 +82,13 @@ pub fn prepare(polys: &[Rings], rotation: f64, cell: f64) -> (Prepared, Pt) {
         .collect();
     let ring_area =
         polys.iter().map(|p: &Rings| p.iter().map(|r| 0.5 * crate::geom::ring_area2(r)).collect()).collect();
-    let bb = bbox(polys.iter().flatten().flatten()).unwrap_or([[0.0; 2]; 2]);
+    let bb = points_bbox(polys.iter().flatten().flatten().copied()).unwrap_or([[0.0; 2]; 2]);
     (Prepared { polys, ring_area, bbox: bb }, o)
 }
 
 /// Evaluates all `d·m²` configurations in parallel and returns the cheapest
 /// (ties go to the earlier configuration; configuration 0 is the plain grid).
-pub fn search(polys: &[Rings], cell: f64, d: u32, m: u32, progress: &dyn ProgressSink) -> Best {
+pub(crate) fn search(polys: &[Rings], cell: f64, d: u32, m: u32, progress: &dyn ProgressSink) -> Best {
     let rots = rotations(d);
     let m = m.max(1) as usize;
     let prepared: Vec<(Prepared, Pt)> = rots.par_iter().map(|&r| prepare(polys, r, cell)).collect();

@@ -39,7 +39,7 @@ const ROUNDS: usize = 3;
 
 /// What one layer gave up before it was cut.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Losses {
+pub(crate) struct Losses {
     /// Parts too thin that touched no neighbour and were removed.
     pub thin: Thinned,
     /// Polygons smaller than the printable minimum that were removed.
@@ -51,7 +51,7 @@ pub struct Losses {
 /// What to do with each layer: its minimum width (printed + clearance, mm)
 /// if it has one, and whether it takes its neighbours' slivers.
 #[derive(Clone, Copy, Debug)]
-pub struct Rule {
+pub(crate) struct Rule {
     /// The narrowest a piece may print and its clearance, mm (`None`: no
     /// width check): parts narrower than their sum are slivers.
     pub min_width_mm: Option<[f64; 2]>,
@@ -64,7 +64,7 @@ pub struct Rule {
 /// slivers, then gives each sliver to the neighbour that takes it and
 /// shares the longest boundary with it; repeated
 /// while slivers move, at most [`ROUNDS`] times. Deterministic.
-pub fn eliminate(layers: &mut [Layer], rules: &[Rule], min_area_mm2: f64) -> Vec<Losses> {
+pub(crate) fn eliminate(layers: &mut [Layer], rules: &[Rule], min_area_mm2: f64) -> Vec<Losses> {
     let mut total = vec![Losses::default(); layers.len()];
     for _ in 0..ROUNDS {
         let losses = round(layers, rules, min_area_mm2);

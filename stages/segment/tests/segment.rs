@@ -6,7 +6,7 @@ use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::float::single::SingleFloatOverlay;
 use landscaper_model::config::Bed;
-use landscaper_model::progress::NoProgress;
+use landscaper_model::NoProgress;
 use landscaper_segment::*;
 
 fn ring(pts: &[[f64; 2]]) -> LineString<f64> {

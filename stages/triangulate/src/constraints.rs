@@ -15,11 +15,11 @@ use spade::{Point2, PositionInTriangulation, Triangulation};
 use crate::{Cdt, TriError, REGION};
 
 /// Vertices closer than this (mm) are merged.
-pub const SNAP_MM: f64 = 1e-6;
+pub(crate) const SNAP_MM: f64 = 1e-6;
 
 /// A cleaned, closed ring (the last point is not repeated) of one feature.
 #[derive(Clone, Debug)]
-pub struct Ring {
+pub(crate) struct Ring {
     /// Feature index, or [`REGION`].
     pub feature: u32,
     /// Points in ring direction.
@@ -29,7 +29,7 @@ pub struct Ring {
 /// One inserted piece of a ring: a constraint from vertex `from` to vertex
 /// `to` (ring direction) of `feature`.
 #[derive(Clone, Copy, Debug)]
-pub struct Piece {
+pub(crate) struct Piece {
     /// Start vertex (spade index).
     pub from: u32,
     /// End vertex (spade index).
@@ -149,7 +149,7 @@ fn profile_split(ts: &[f64], h: &[f64], i0: usize, i1: usize, tol: f64, out: &mu
 }
 
 /// The cleaned and pre-split rings: the region first, then every feature in order.
-pub fn collect_rings(t: &Terrain, max_edge: f64, max_error: f64) -> Result<Vec<Ring>, TriError> {
+pub(crate) fn collect_rings(t: &Terrain, max_edge: f64, max_error: f64) -> Result<Vec<Ring>, TriError> {
     let mut raw = Vec::new();
     polygon_rings(&t.region, REGION, &mut raw);
     if raw.first().is_none_or(|r| signed_area(&r.points) <= 0.0) {
@@ -252,7 +252,11 @@ fn add_robust(cdt: &mut Cdt, a: u32, b: u32, depth: usize) -> bool {
 
 /// Inserts every ring as constraints; returns the pieces in insertion order
 /// and how many constraints could not be added.
-pub fn insert(cdt: &mut Cdt, rings: &[Ring], progress: &dyn ProgressSink) -> Result<(Vec<Piece>, usize), TriError> {
+pub(crate) fn insert(
+    cdt: &mut Cdt,
+    rings: &[Ring],
+    progress: &dyn ProgressSink,
+) -> Result<(Vec<Piece>, usize), TriError> {
     let total: usize = rings.iter().map(|r| r.points.len()).sum();
     progress.phase("triangulate: constraints", total as u64);
     (|| {

@@ -2,27 +2,31 @@
 //! triangulation (spade) of the region in model millimetres.
 //!
 //! * Every ring of every feature and the region outline are constraints,
-//!   inserted with splitting at crossings ([`constraints`]). For every
+//!   inserted with splitting at crossings (`constraints.rs`). For every
 //!   constraint edge of the final triangulation the stage records which
 //!   (feature, direction) boundaries run along it, recovered after all splits
-//!   by walking each input segment along the constraint edges ([`walk`]).
+//!   by walking each input segment along the constraint edges (`walk.rs`).
 //! * DEM samples fill the interior by greedy error-driven insertion: the worst
 //!   grid sample of the worst triangle is inserted until every triangle is
 //!   within `max_error_mm` of the DEM's bilinear surface at every grid sample,
 //!   after longest-edge bisection has brought every edge under `max_edge_mm`
-//!   ([`refine`]).
+//!   (`refine.rs`).
 //! * The summary measures the final surface against every grid sample inside
-//!   the region, and measures what a regular grid would need ([`stats`]).
+//!   the region, and measures what a regular grid would need (`stats.rs`).
+//! * [`synthetic`] makes small terrains for the tests and benchmarks of this
+//!   and the later stages.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
 
-pub mod constraints;
-pub mod planar;
-pub mod raster;
-pub mod refine;
-pub mod stats;
+mod constraints;
+mod planar;
+mod raster;
+mod refine;
+mod stats;
 pub mod synthetic;
-pub mod walk;
+mod walk;
 
-use landscaper_model::{ProgressSink, Terrain};
+use landscaper_model::{HeightGrid, ProgressSink, Terrain};
 use serde::{Deserialize, Serialize};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
@@ -170,6 +174,43 @@ pub enum TriError {
 /// Triangulates the terrain: constraints first, then DEM samples.
 pub fn triangulate(t: &Terrain, p: &TriParams, progress: &dyn ProgressSink) -> Result<Triangulated, TriError> {
     let g = &t.heights;
+    let max_edge = check_input(g, p)?;
+    let mut rings = constraints::collect_rings(t, max_edge, p.max_error_mm)?;
+    planar::split_at_intersections(&mut rings, max_edge);
+    let mut cdt = Cdt::new();
+    let (pieces, failed_constraints) = constraints::insert(&mut cdt, &rings, progress)?;
+    let (bounds, ..) = walk::recover(&cdt, &pieces);
+    let inside = walk::inside_faces(&cdt, &bounds);
+    let refined = refine::refine(&mut cdt, g, inside, max_edge, p.max_error_mm, progress)?;
+
+    // The final boundaries and inside flags, recomputed from scratch.
+    let (bounds, unrecovered, deviation) = walk::recover(&cdt, &pieces);
+    let inside = walk::inside_faces(&cdt, &bounds);
+    let mesh = build_mesh(&cdt, g, bounds, &inside);
+    let st = stats::measure(&mesh, g, max_edge, progress);
+    let summary = TriSummary {
+        vertices: mesh.vertices.len(),
+        triangles: mesh.triangles.len(),
+        constraint_edges: mesh.constraints.len(),
+        max_error_mm: st.max_error,
+        rms_error_mm: st.rms_error,
+        dem_samples_in_region: st.samples,
+        dem_samples_used: refined.samples_inserted,
+        edge_split_vertices: refined.edge_splits,
+        max_edge_mm: max_edge,
+        blocked_samples: refined.blocked,
+        regular_grid_stride: st.grid_stride,
+        regular_grid_triangles_at_same_error: st.grid_triangles,
+        unrecovered_segments: unrecovered,
+        failed_constraints,
+        max_boundary_deviation_mm: deviation,
+    };
+    tracing::debug!(?summary, "triangulated");
+    Ok(Triangulated { mesh, summary })
+}
+
+/// Checks the height grid and the parameters; returns the longest edge allowed (mm).
+fn check_input(g: &HeightGrid, p: &TriParams) -> Result<f64, TriError> {
     if g.nx < 2
         || g.ny < 2
         || g.z.len() != g.nx * g.ny
@@ -190,19 +231,12 @@ pub fn triangulate(t: &Terrain, p: &TriParams, progress: &dyn ProgressSink) -> R
     if !(max_edge.is_finite() && max_edge > 0.0) {
         return Err(TriError::BadParams(format!("max_edge_mm must be > 0, got {max_edge}")));
     }
+    Ok(max_edge)
+}
 
-    let mut rings = constraints::collect_rings(t, max_edge, p.max_error_mm)?;
-    planar::split_at_intersections(&mut rings, max_edge);
-    let mut cdt = Cdt::new();
-    let (pieces, failed_constraints) = constraints::insert(&mut cdt, &rings, progress)?;
-    let (bounds, ..) = walk::recover(&cdt, &pieces);
-    let inside = walk::inside_faces(&cdt, &bounds);
-    let refined = refine::refine(&mut cdt, g, inside, max_edge, p.max_error_mm, progress)?;
-
-    // The final boundaries and inside flags, recomputed from scratch.
-    let (bounds, unrecovered, deviation) = walk::recover(&cdt, &pieces);
-    let inside = walk::inside_faces(&cdt, &bounds);
-
+/// The mesh of the final triangulation: every vertex at the grid's height,
+/// the faces `inside` the region, the constraint edges with their boundaries.
+fn build_mesh(cdt: &Cdt, g: &HeightGrid, bounds: walk::Bounds, inside: &[bool]) -> Mesh {
     let vertices: Vec<[f64; 3]> = cdt
         .vertices()
         .map(|v| {
@@ -224,25 +258,5 @@ pub fn triangulate(t: &Terrain, p: &TriParams, progress: &dyn ProgressSink) -> R
             ConstraintEdge { a, b, boundaries }
         })
         .collect();
-    let mesh = Mesh { vertices, triangles, constraints };
-    let st = stats::measure(&mesh, g, max_edge, progress);
-    let summary = TriSummary {
-        vertices: mesh.vertices.len(),
-        triangles: mesh.triangles.len(),
-        constraint_edges: mesh.constraints.len(),
-        max_error_mm: st.max_error,
-        rms_error_mm: st.rms_error,
-        dem_samples_in_region: st.samples,
-        dem_samples_used: refined.samples_inserted,
-        edge_split_vertices: refined.edge_splits,
-        max_edge_mm: max_edge,
-        blocked_samples: refined.blocked,
-        regular_grid_stride: st.grid_stride,
-        regular_grid_triangles_at_same_error: st.grid_triangles,
-        unrecovered_segments: unrecovered,
-        failed_constraints,
-        max_boundary_deviation_mm: deviation,
-    };
-    tracing::debug!(?summary, "triangulated");
-    Ok(Triangulated { mesh, summary })
+    Mesh { vertices, triangles, constraints }
 }

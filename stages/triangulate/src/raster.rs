@@ -7,7 +7,7 @@ const EPS: f64 = 1e-9;
 
 /// Calls `f(i, j)` for every grid sample inside or on the triangle `p`
 /// (model mm). Samples on a shared edge are visited for both triangles.
-pub fn scan(g: &HeightGrid, p: [[f64; 2]; 3], mut f: impl FnMut(usize, usize)) {
+pub(crate) fn scan(g: &HeightGrid, p: [[f64; 2]; 3], mut f: impl FnMut(usize, usize)) {
     let uv = p.map(|q| [(q[0] - g.origin[0]) / g.spacing, (q[1] - g.origin[1]) / g.spacing]);
     let vmin = uv.iter().map(|q| q[1]).fold(f64::INFINITY, f64::min);
     let vmax = uv.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max);
@@ -57,7 +57,7 @@ pub fn scan(g: &HeightGrid, p: [[f64; 2]; 3], mut f: impl FnMut(usize, usize)) {
 
 /// The plane through three points (x, y, z in model mm), evaluated at grid samples.
 #[derive(Clone, Copy, Debug)]
-pub struct Plane {
+pub(crate) struct Plane {
     u0: f64,
     v0: f64,
     z0: f64,
@@ -93,6 +93,6 @@ impl Plane {
 
 /// Model position of grid sample (i, j).
 #[inline]
-pub fn sample_pos(g: &HeightGrid, i: usize, j: usize) -> [f64; 2] {
+pub(crate) fn sample_pos(g: &HeightGrid, i: usize, j: usize) -> [f64; 2] {
     [g.origin[0] + i as f64 * g.spacing, g.origin[1] + j as f64 * g.spacing]
 }

@@ -31,13 +31,13 @@ use crate::{Cdt, TriError};
 
 /// What refinement did.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Refined {
+pub(crate) struct Refined {
     /// DEM samples inserted.
-    pub samples_inserted: usize,
+    pub(crate) samples_inserted: usize,
     /// Midpoints inserted to shorten long edges.
-    pub edge_splits: usize,
+    pub(crate) edge_splits: usize,
     /// Samples that could not be inserted (on a constraint or a vertex).
-    pub blocked: usize,
+    pub(crate) blocked: usize,
 }
 
 #[derive(Clone, Copy, PartialEq, Debug)]
@@ -153,8 +153,89 @@ impl State<'_> {
     }
 }
 
+/// What one step of refinement did.
+enum Step {
+    /// Bisected a long face.
+    Split,
+    /// Inserted a DEM sample.
+    Sample,
+    /// Found the worst sample of a face blocked.
+    Blocked,
+}
+
+impl<'a> State<'a> {
+    /// The state with every inside face of `cdt` evaluated.
+    fn new(cdt: &Cdt, g: &'a HeightGrid, inside: Vec<bool>, max_edge: f64, tol: f64) -> State<'a> {
+        let mut s = State {
+            g,
+            max_edge,
+            tol,
+            inside,
+            faces: Vec::new(),
+            stamp: Vec::new(),
+            z: Vec::new(),
+            blocked: vec![false; g.z.len()],
+            long: BinaryHeap::new(),
+            err: BinaryHeap::new(),
+        };
+        s.grow(cdt);
+        let faces: Vec<FixedFaceHandle<InnerTag>> = cdt.fixed_inner_faces().collect();
+        for h in faces {
+            s.faces[h.index()] = Some(h);
+            s.evaluate(cdt, h.index());
+        }
+        s
+    }
+
+    /// Bisects long face `f` (queued with `stamp`) at the midpoint of its
+    /// longest non-constraint edge, else at its centroid; `None` if the entry
+    /// is stale or no such point may take a vertex.
+    fn split_long(&mut self, cdt: &mut Cdt, f: usize, stamp: u32) -> Result<Option<Step>, TriError> {
+        if self.stamp[f] != stamp {
+            return Ok(None);
+        }
+        let Some(h) = self.faces[f] else { return Ok(None) };
+        let face = cdt.face(h);
+        let hint = face.vertices()[0].fix();
+        let mut edges: Vec<_> = face.adjacent_edges().into_iter().filter(|e| !e.is_constraint_edge()).collect();
+        edges.sort_by(|a, b| b.length_2().total_cmp(&a.length_2()));
+        let mut cands: Vec<Point2<f64>> = edges.iter().map(|e| e.center()).collect();
+        cands.push(face.center());
+        match cands.into_iter().find(|&p| self.allowed(cdt, p, hint)) {
+            Some(p) => {
+                self.insert(cdt, p, hint)?;
+                Ok(Some(Step::Split))
+            }
+            None => Ok(None),
+        }
+    }
+
+    /// Inserts grid sample `k`, the worst of face `f` (queued with `stamp`),
+    /// or marks it blocked and re-evaluates the face; `None` if the entry is
+    /// stale.
+    fn insert_worst(&mut self, cdt: &mut Cdt, f: usize, stamp: u32, k: u32) -> Result<Option<Step>, TriError> {
+        if self.stamp[f] != stamp {
+            return Ok(None);
+        }
+        let g = self.g;
+        let (i, j) = (k as usize % g.nx, k as usize / g.nx);
+        let q = sample_pos(g, i, j);
+        let p = Point2::new(q[0], q[1]);
+        let Some(h) = self.faces[f] else { return Ok(None) };
+        let hint = cdt.face(h).vertices()[0].fix();
+        if self.allowed(cdt, p, hint) {
+            self.insert(cdt, p, hint)?;
+            Ok(Some(Step::Sample))
+        } else {
+            self.blocked[k as usize] = true;
+            self.evaluate(cdt, f);
+            Ok(Some(Step::Blocked))
+        }
+    }
+}
+
 /// Refines `cdt` in place; `inside` flags the faces inside the region.
-pub fn refine(
+pub(crate) fn refine(
     cdt: &mut Cdt,
     g: &HeightGrid,
     inside: Vec<bool>,
@@ -162,24 +243,7 @@ pub fn refine(
     tol: f64,
     progress: &dyn ProgressSink,
 ) -> Result<Refined, TriError> {
-    let mut s = State {
-        g,
-        max_edge,
-        tol,
-        inside,
-        faces: Vec::new(),
-        stamp: Vec::new(),
-        z: Vec::new(),
-        blocked: vec![false; g.z.len()],
-        long: BinaryHeap::new(),
-        err: BinaryHeap::new(),
-    };
-    s.grow(cdt);
-    let faces: Vec<FixedFaceHandle<InnerTag>> = cdt.fixed_inner_faces().collect();
-    for h in faces {
-        s.faces[h.index()] = Some(h);
-        s.evaluate(cdt, h.index());
-    }
+    let mut s = State::new(cdt, g, inside, max_edge, tol);
     // A rough target for the progress bar: a vertex per max_edge²/2 of area.
     let area: f64 = cdt.inner_faces().filter(|f| s.inside[f.fix().index()]).map(|f| f.area()).sum();
     let estimate = (area / (0.5 * max_edge * max_edge)) as u64 + 1;
@@ -188,46 +252,18 @@ pub fn refine(
     let mut out = Refined::default();
     let mut done = 0u64;
     while out.samples_inserted + out.edge_splits < limit {
-        if let Some((_, Reverse(f), stamp)) = s.long.pop() {
-            let f = f as usize;
-            if s.stamp[f] != stamp {
-                continue;
-            }
-            let Some(h) = s.faces[f] else { continue };
-            let face = cdt.face(h);
-            let hint = face.vertices()[0].fix();
-            // The midpoint of the longest non-constraint edge, else the centroid.
-            let mut edges: Vec<_> = face.adjacent_edges().into_iter().filter(|e| !e.is_constraint_edge()).collect();
-            edges.sort_by(|a, b| b.length_2().total_cmp(&a.length_2()));
-            let mut cands: Vec<Point2<f64>> = edges.iter().map(|e| e.center()).collect();
-            cands.push(face.center());
-            match cands.into_iter().find(|&p| s.allowed(cdt, p, hint)) {
-                Some(p) => {
-                    s.insert(cdt, p, hint)?;
-                    out.edge_splits += 1;
-                }
-                None => continue,
-            }
+        let step = if let Some((_, Reverse(f), stamp)) = s.long.pop() {
+            s.split_long(cdt, f as usize, stamp)?
         } else if let Some((_, Reverse(f), stamp, k)) = s.err.pop() {
-            let f = f as usize;
-            if s.stamp[f] != stamp {
-                continue;
-            }
-            let (i, j) = (k as usize % g.nx, k as usize / g.nx);
-            let q = sample_pos(g, i, j);
-            let p = Point2::new(q[0], q[1]);
-            let Some(h) = s.faces[f] else { continue };
-            let hint = cdt.face(h).vertices()[0].fix();
-            if s.allowed(cdt, p, hint) {
-                s.insert(cdt, p, hint)?;
-                out.samples_inserted += 1;
-            } else {
-                s.blocked[k as usize] = true;
-                out.blocked += 1;
-                s.evaluate(cdt, f);
-            }
+            s.insert_worst(cdt, f as usize, stamp, k)?
         } else {
             break;
+        };
+        match step {
+            None => continue,
+            Some(Step::Split) => out.edge_splits += 1,
+            Some(Step::Sample) => out.samples_inserted += 1,
+            Some(Step::Blocked) => out.blocked += 1,
         }
         done += 1;
         if done.is_multiple_of(4096) {

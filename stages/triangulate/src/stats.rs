@@ -19,7 +19,7 @@ use crate::Mesh;
 
 /// The figures [`measure`] computes.
 #[derive(Clone, Copy, Debug)]
-pub struct Stats {
+pub(crate) struct Stats {
     /// Max vertical error (mm).
     pub max_error: f64,
     /// RMS vertical error (mm).
@@ -33,7 +33,7 @@ pub struct Stats {
 }
 
 /// Measures the mesh on every grid sample inside the region.
-pub fn measure(mesh: &Mesh, g: &HeightGrid, max_edge: f64, progress: &dyn ProgressSink) -> Stats {
+pub(crate) fn measure(mesh: &Mesh, g: &HeightGrid, max_edge: f64, progress: &dyn ProgressSink) -> Stats {
     progress.phase("triangulate: error", mesh.triangles.len() as u64);
     let mut inside = vec![false; g.z.len()];
     let mut err2 = vec![0.0f64; g.z.len()];

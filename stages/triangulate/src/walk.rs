@@ -18,7 +18,7 @@ use crate::constraints::Piece;
 use crate::{Boundary, Cdt, REGION};
 
 /// Boundaries per undirected constraint edge `(a, b)`, `a < b`.
-pub type Bounds = BTreeMap<(u32, u32), Vec<Boundary>>;
+pub(crate) type Bounds = BTreeMap<(u32, u32), Vec<Boundary>>;
 
 /// The most vertices a single walk may visit before giving up.
 const WALK_BUDGET: usize = 20_000;
@@ -86,7 +86,7 @@ fn chain(cdt: &Cdt, from: u32, to: u32) -> Option<Vec<u32>> {
 
 /// Boundaries on every constraint edge, how many pieces could not be walked,
 /// and the largest distance (mm) of a walked chain's vertex from its piece.
-pub fn recover(cdt: &Cdt, pieces: &[Piece]) -> (Bounds, usize, f64) {
+pub(crate) fn recover(cdt: &Cdt, pieces: &[Piece]) -> (Bounds, usize, f64) {
     let mut deviation: f64 = 0.0;
     let mut bounds = Bounds::new();
     for e in cdt.undirected_edges() {
@@ -137,7 +137,7 @@ fn region_delta(cdt: &Cdt, bounds: &Bounds, e: FixedDirectedEdgeHandle) -> i32 {
 }
 
 /// Per face index (including the outer face 0): does it lie inside the region?
-pub fn inside_faces(cdt: &Cdt, bounds: &Bounds) -> Vec<bool> {
+pub(crate) fn inside_faces(cdt: &Cdt, bounds: &Bounds) -> Vec<bool> {
     let n = cdt.num_all_faces();
     let mut w: Vec<Option<i32>> = vec![None; n];
     let mut queue = VecDeque::new();

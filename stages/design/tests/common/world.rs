@@ -58,7 +58,7 @@ pub fn params(offset: f64) -> DesignParams {
         max_height_mm: 250.0,
         bed: [60.0, 60.0],
         min_thickness_mm: 0.5,
-        labels: Some(landscaper_design::engrave::LabelParams::default()),
+        labels: Some(landscaper_design::LabelParams::default()),
         pillars: landscaper_design::PillarParams::default(),
     }
 }

@@ -41,6 +41,69 @@ pub(super) fn read_lzw_band1(
     width: usize,
     height: usize,
 ) -> Result<DecodingResult, LzwFail> {
+    let s = read_samples(dec)?;
+    let c = read_chunks(dec, width, height)?;
+    let row_bytes = c.cw * s.cspp * s.bps;
+    let mut out = image_buffer(width, height, &s, &c, row_bytes)?;
+    let mut buf = Vec::new();
+    for (k, (&off, &count)) in c.offsets.iter().zip(&c.counts).take(c.count).enumerate() {
+        let (cx, cy) = ((k % c.across) * c.cw, (k / c.across) * c.ch);
+        let data_w = c.cw.min(width - cx);
+        let data_h = c.ch.min(height - cy);
+        // Strips hold only their data rows; tiles are always full.
+        let rows = if c.tiled { c.ch } else { data_h };
+        let start = usize::try_from(off).unwrap_or(usize::MAX);
+        let end = start.saturating_add(usize::try_from(count).unwrap_or(usize::MAX));
+        let src = bytes
+            .get(start..end.min(bytes.len()))
+            .ok_or_else(|| LzwFail::Corrupt(format!("chunk {k} lies outside the file")))?;
+        buf.clear();
+        buf.resize(row_bytes * rows, 0);
+        decode_lzw(src, &mut buf[..row_bytes * data_h]).map_err(|e| LzwFail::Corrupt(format!("chunk {k}: {e}")))?;
+        for (r, row) in buf.chunks_exact_mut(row_bytes).take(data_h).enumerate() {
+            let be = undo_predictor(row, &s)?;
+            copy_band1(row, be, &s, &mut out, (cy + r) * width + cx, data_w);
+        }
+    }
+    typed(out, s.format, s.bits)
+}
+
+/// How the samples of the image are stored.
+struct Samples {
+    /// Bits per sample.
+    bits: u16,
+    /// The TIFF SampleFormat (1 unsigned, 2 signed, 3 floating point).
+    format: u16,
+    /// Bytes per sample.
+    bps: usize,
+    /// Samples per pixel inside one chunk.
+    cspp: usize,
+    /// The TIFF Predictor (1 none, 2 horizontal, 3 floating point).
+    predictor: u16,
+    /// Whether the file is big-endian.
+    big_endian: bool,
+}
+
+/// How the image is cut into strips or tiles.
+struct Chunks {
+    /// Tiles, not strips.
+    tiled: bool,
+    /// Chunk width in pixels.
+    cw: usize,
+    /// Chunk height in pixels.
+    ch: usize,
+    /// Where each chunk starts in the file.
+    offsets: Vec<u64>,
+    /// How many bytes each chunk has.
+    counts: Vec<u64>,
+    /// Chunks across the image.
+    across: usize,
+    /// Chunks in the image.
+    count: usize,
+}
+
+/// Reads the sample layout tags; unsupported sample sizes are an error.
+fn read_samples(dec: &mut Decoder<Cursor<&[u8]>>) -> Result<Samples, LzwFail> {
     let bits: u16 = dec.find_tag_unsigned_vec::<u16>(Tag::BitsPerSample)?.and_then(|v| v.first().copied()).unwrap_or(1);
     let format: u16 =
         dec.find_tag_unsigned_vec::<u16>(Tag::SampleFormat)?.and_then(|v| v.first().copied()).unwrap_or(1);
@@ -52,9 +115,12 @@ pub(super) fn read_lzw_band1(
         8 | 16 | 32 | 64 => bits as usize / 8,
         b => return Err(LzwFail::Unsupported(format!("{b}-bit samples with LZW"))),
     };
-    // Samples per pixel inside one chunk.
     let cspp = if planar == 2 { 1 } else { spp };
+    Ok(Samples { bits, format, bps, cspp, predictor, big_endian })
+}
 
+/// Reads the strip or tile layout tags and checks them against the image size.
+fn read_chunks(dec: &mut Decoder<Cursor<&[u8]>>, width: usize, height: usize) -> Result<Chunks, LzwFail> {
     let tiled = dec.find_tag(Tag::TileWidth)?.is_some();
     let (cw, ch, offsets, counts) = if tiled {
         let tw = dec.find_tag_unsigned::<u32>(Tag::TileWidth)?.unwrap_or(0) as usize;
@@ -85,58 +151,55 @@ pub(super) fn read_lzw_band1(
             counts.len()
         )));
     }
-    let row_bytes = cw * cspp * bps;
+    Ok(Chunks { tiled, cw, ch, offsets, counts, across, count: nchunks })
+}
+
+/// The zeroed output image (band 1), unless it or one chunk would be
+/// implausibly large.
+fn image_buffer(width: usize, height: usize, s: &Samples, c: &Chunks, row_bytes: usize) -> Result<Vec<u8>, LzwFail> {
+    let (bps, cw, ch) = (s.bps, c.cw, c.ch);
     const MAX_BYTES: usize = 4 << 30;
     let total = width.checked_mul(height).and_then(|n| n.checked_mul(bps)).filter(|&n| n <= MAX_BYTES);
     let chunk_total = row_bytes.checked_mul(ch).filter(|&n| n <= MAX_BYTES / 4);
     let (Some(total), Some(_)) = (total, chunk_total) else {
         return Err(LzwFail::Corrupt(format!("image {width}x{height} with {cw}x{ch} chunks is implausibly large")));
     };
-    let mut out = vec![0u8; total];
-    let mut buf = Vec::new();
-    for (k, (&off, &count)) in offsets.iter().zip(&counts).take(nchunks).enumerate() {
-        let (cx, cy) = ((k % across) * cw, (k / across) * ch);
-        let data_w = cw.min(width - cx);
-        let data_h = ch.min(height - cy);
-        // Strips hold only their data rows; tiles are always full.
-        let rows = if tiled { ch } else { data_h };
-        let start = usize::try_from(off).unwrap_or(usize::MAX);
-        let end = start.saturating_add(usize::try_from(count).unwrap_or(usize::MAX));
-        let src = bytes
-            .get(start..end.min(bytes.len()))
-            .ok_or_else(|| LzwFail::Corrupt(format!("chunk {k} lies outside the file")))?;
-        buf.clear();
-        buf.resize(row_bytes * rows, 0);
-        decode_lzw(src, &mut buf[..row_bytes * data_h]).map_err(|e| LzwFail::Corrupt(format!("chunk {k}: {e}")))?;
-        for (r, row) in buf.chunks_exact_mut(row_bytes).take(data_h).enumerate() {
-            let be = match predictor {
-                1 => big_endian,
-                2 => {
-                    horizontal(row, bps, cspp, big_endian);
-                    big_endian
-                }
-                3 if format == 3 => {
-                    floating_point(row, bps, cspp);
-                    true
-                }
-                p => return Err(LzwFail::Unsupported(format!("predictor {p}"))),
-            };
-            let dst_row = (cy + r) * width + cx;
-            for c in 0..data_w {
-                let s = &row[c * cspp * bps..c * cspp * bps + bps];
-                let d = &mut out[(dst_row + c) * bps..(dst_row + c + 1) * bps];
-                // Store native-endian.
-                if be == cfg!(target_endian = "big") {
-                    d.copy_from_slice(s);
-                } else {
-                    for (di, si) in d.iter_mut().zip(s.iter().rev()) {
-                        *di = *si;
-                    }
-                }
+    Ok(vec![0u8; total])
+}
+
+/// Undoes the predictor on one decoded row in place; returns whether the
+/// row's samples are now big-endian.
+fn undo_predictor(row: &mut [u8], s: &Samples) -> Result<bool, LzwFail> {
+    Ok(match s.predictor {
+        1 => s.big_endian,
+        2 => {
+            horizontal(row, s.bps, s.cspp, s.big_endian);
+            s.big_endian
+        }
+        3 if s.format == 3 => {
+            floating_point(row, s.bps, s.cspp);
+            true
+        }
+        p => return Err(LzwFail::Unsupported(format!("predictor {p}"))),
+    })
+}
+
+/// Copies band 1 of the first `data_w` pixels of a row (`be`: its samples
+/// are big-endian) into `out` at pixel `dst_row`, native-endian.
+fn copy_band1(row: &[u8], be: bool, s: &Samples, out: &mut [u8], dst_row: usize, data_w: usize) {
+    let (bps, cspp) = (s.bps, s.cspp);
+    for c in 0..data_w {
+        let s = &row[c * cspp * bps..c * cspp * bps + bps];
+        let d = &mut out[(dst_row + c) * bps..(dst_row + c + 1) * bps];
+        // Store native-endian.
+        if be == cfg!(target_endian = "big") {
+            d.copy_from_slice(s);
+        } else {
+            for (di, si) in d.iter_mut().zip(s.iter().rev()) {
+                *di = *si;
             }
         }
     }
-    typed(out, format, bits)
 }
 
 /// Decodes one LZW chunk into exactly `out.len()` bytes (a missing end code

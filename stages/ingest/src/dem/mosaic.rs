@@ -25,36 +25,59 @@ pub fn mosaic(rasters: Vec<Raster>) -> Result<Raster, DemError> {
     if rest.is_empty() {
         return Ok(first);
     }
-    let t0 = first.transform;
-    let mismatch = |r: &Raster, reason: String| DemError::MosaicMismatch {
-        first: first.source.clone(),
-        other: r.source.clone(),
-        reason,
-    };
     for r in std::iter::once(&first).chain(rest.iter()) {
-        if r.data.len() != r.width * r.height {
-            return Err(mismatch(
-                r,
-                format!(
-                    "raster {} holds {} samples for {}x{} pixels",
-                    r.source.display(),
-                    r.data.len(),
-                    r.width,
-                    r.height
-                ),
-            ));
-        }
+        check_size(&first, r)?;
     }
-    // Integer (col, row) offset of each raster's origin on the first's lattice.
+    let offsets = lattice_offsets(&first, &rest)?;
+    let all: Vec<&Raster> = std::iter::once(&first).chain(rest.iter()).collect();
+    let ext = union_extent(&first, &rest, &all, &offsets)?;
+    // Exact origin coordinates from the rasters that define the edges.
+    let ix = offsets.iter().position(|o| o.0 == ext.min_c).unwrap_or(0);
+    let iy = offsets.iter().position(|o| o.1 == ext.min_r).unwrap_or(0);
+    let t0 = first.transform;
+    let transform = GeoTransform {
+        origin_x: all[ix].transform.origin_x,
+        origin_y: all[iy].transform.origin_y,
+        dx: t0.dx,
+        dy: t0.dy,
+    };
+    let data = paste(&all, &offsets, &ext);
+    let (width, height) = (ext.width, ext.height);
+    Ok(Raster { width, height, data, transform, crs: first.crs, source: first.source.clone() })
+}
+
+/// The mismatch error between the first raster and `r`.
+fn mismatch(first: &Raster, r: &Raster, reason: String) -> DemError {
+    DemError::MosaicMismatch { first: first.source.clone(), other: r.source.clone(), reason }
+}
+
+/// Checks that `r` holds one sample per pixel.
+fn check_size(first: &Raster, r: &Raster) -> Result<(), DemError> {
+    if r.data.len() != r.width * r.height {
+        return Err(mismatch(
+            first,
+            r,
+            format!("raster {} holds {} samples for {}x{} pixels", r.source.display(), r.data.len(), r.width, r.height),
+        ));
+    }
+    Ok(())
+}
+
+/// The integer (col, row) offset of each raster's origin on the first's
+/// lattice (the first's own, (0, 0), included); an error if a raster is
+/// not on that lattice.
+fn lattice_offsets(first: &Raster, rest: &[Raster]) -> Result<Vec<(i64, i64)>, DemError> {
+    let t0 = first.transform;
     let mut offsets = vec![(0i64, 0i64)];
-    for r in &rest {
+    for r in rest {
         if r.crs != first.crs {
-            return Err(mismatch(r, format!("different CRSs ({} and {})", first.crs, r.crs)));
+            return Err(mismatch(first, r, format!("different CRSs ({} and {})", first.crs, r.crs)));
         }
         let t = r.transform;
         let same = |a: f64, b: f64| (a - b).abs() <= SPACING_TOL * a.abs().max(b.abs());
         if !same(t.dx, t0.dx) || !same(t.dy, t0.dy) {
             return Err(mismatch(
+                first,
                 r,
                 format!("different pixel spacings ({} x {} and {} x {})", t0.dx, t0.dy, t.dx, t.dy),
             ));
@@ -64,6 +87,7 @@ pub fn mosaic(rasters: Vec<Raster>) -> Result<Raster, DemError> {
         let (c, rr) = (fc.round(), fr.round());
         if (fc - c).abs() > OFFSET_TOL || (fr - rr).abs() > OFFSET_TOL {
             return Err(mismatch(
+                first,
                 r,
                 format!(
                     "the pixel lattices are offset by a fraction of a pixel \
@@ -72,34 +96,48 @@ pub fn mosaic(rasters: Vec<Raster>) -> Result<Raster, DemError> {
             ));
         }
         if c.abs() > 1e9 || rr.abs() > 1e9 {
-            return Err(mismatch(r, "the rasters are absurdly far apart".into()));
+            return Err(mismatch(first, r, "the rasters are absurdly far apart".into()));
         }
         offsets.push((c as i64, rr as i64));
     }
-    let all: Vec<&Raster> = std::iter::once(&first).chain(rest.iter()).collect();
+    Ok(offsets)
+}
+
+/// The union of the rasters' extents on the common lattice.
+struct Extent {
+    /// The westmost column offset.
+    min_c: i64,
+    /// The northmost row offset.
+    min_r: i64,
+    /// Columns.
+    width: usize,
+    /// Rows.
+    height: usize,
+}
+
+/// The union of the extents; an error if it is too large to hold.
+fn union_extent(first: &Raster, rest: &[Raster], all: &[&Raster], offsets: &[(i64, i64)]) -> Result<Extent, DemError> {
     let min_c = offsets.iter().map(|o| o.0).min().unwrap_or(0);
     let min_r = offsets.iter().map(|o| o.1).min().unwrap_or(0);
-    let max_c = all.iter().zip(&offsets).map(|(r, o)| o.0 + r.width as i64).max().unwrap_or(0);
-    let max_r = all.iter().zip(&offsets).map(|(r, o)| o.1 + r.height as i64).max().unwrap_or(0);
+    let max_c = all.iter().zip(offsets).map(|(r, o)| o.0 + r.width as i64).max().unwrap_or(0);
+    let max_r = all.iter().zip(offsets).map(|(r, o)| o.1 + r.height as i64).max().unwrap_or(0);
     let width = (max_c - min_c) as usize;
     let height = (max_r - min_r) as usize;
     let cells = width.checked_mul(height).filter(|&n| n <= 1 << 32);
-    let Some(cells) = cells else {
-        return Err(mismatch(&rest[0], format!("the union extent would be {width}x{height} pixels, too large")));
-    };
-    // Exact origin coordinates from the rasters that define the edges.
-    let ix = offsets.iter().position(|o| o.0 == min_c).unwrap_or(0);
-    let iy = offsets.iter().position(|o| o.1 == min_r).unwrap_or(0);
-    let transform = GeoTransform {
-        origin_x: all[ix].transform.origin_x,
-        origin_y: all[iy].transform.origin_y,
-        dx: t0.dx,
-        dy: t0.dy,
-    };
-    let mut data = vec![f32::NAN; cells];
-    for (r, &(oc, or)) in all.iter().zip(&offsets) {
-        let c0 = (oc - min_c) as usize;
-        let r0 = (or - min_r) as usize;
+    if cells.is_none() {
+        return Err(mismatch(first, &rest[0], format!("the union extent would be {width}x{height} pixels, too large")));
+    }
+    Ok(Extent { min_c, min_r, width, height })
+}
+
+/// The rasters pasted into the union extent: the first non-NaN value in
+/// input order wins; pixels no raster covers are NaN.
+fn paste(all: &[&Raster], offsets: &[(i64, i64)], ext: &Extent) -> Vec<f32> {
+    let width = ext.width;
+    let mut data = vec![f32::NAN; width * ext.height];
+    for (r, &(oc, or)) in all.iter().zip(offsets) {
+        let c0 = (oc - ext.min_c) as usize;
+        let r0 = (or - ext.min_r) as usize;
         for row in 0..r.height {
             let src = &r.data[row * r.width..(row + 1) * r.width];
             let dst_start = (r0 + row) * width + c0;
@@ -111,5 +149,5 @@ pub fn mosaic(rasters: Vec<Raster>) -> Result<Raster, DemError> {
             }
         }
     }
-    Ok(Raster { width, height, data, transform, crs: first.crs, source: first.source.clone() })
+    data
 }

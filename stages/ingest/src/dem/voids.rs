@@ -43,7 +43,22 @@ pub fn fill_voids(r: &mut Raster) -> usize {
     if w == 0 || h == 0 || w * h > u32::MAX as usize {
         return 0;
     }
-    let mut state: Vec<u8> = r.data.iter().map(|v| if v.is_nan() { VOID } else { VALID }).collect();
+    let voids = enclosed_voids(&r.data, w, h);
+    let filled = interpolate(&voids, &r.data, w);
+    let mut count = 0;
+    for (v, vals) in voids.iter().zip(filled) {
+        for (&p, val) in v.pixels.iter().zip(vals) {
+            r.data[p as usize] = val;
+            count += 1;
+        }
+    }
+    count
+}
+
+/// The voids of a `w` × `h` raster that do not touch its border, in the
+/// order of their first pixel.
+fn enclosed_voids(data: &[f32], w: usize, h: usize) -> Vec<Void> {
+    let mut state: Vec<u8> = data.iter().map(|v| if v.is_nan() { VOID } else { VALID }).collect();
     let mut stack: Vec<u32> = Vec::new();
     // 1. Everything 4-connected to a border void is outside.
     let border = (0..w).flat_map(|c| [c, (h - 1) * w + c]).chain((0..h).flat_map(|row| [row * w, row * w + w - 1]));
@@ -65,31 +80,40 @@ pub fn fill_voids(r: &mut Raster) -> usize {
         stack.push(start as u32);
         flood(&mut state, w, h, &mut stack, ENCLOSED, |p| pixels.push(p));
         pixels.sort_unstable();
-        let mut boundary = Vec::new();
-        for &p in &pixels {
-            let (c, row) = (p as usize % w, p as usize / w);
-            for dr in -1i64..=1 {
-                for dc in -1i64..=1 {
-                    let (nc, nr) = (c as i64 + dc, row as i64 + dr);
-                    if nc < 0 || nr < 0 || nc >= w as i64 || nr >= h as i64 {
-                        continue;
-                    }
-                    let q = nr as usize * w + nc as usize;
-                    if state[q] == VALID {
-                        boundary.push(q as u32);
-                    }
+        let boundary = boundary(&pixels, &state, w, h);
+        voids.push(Void { pixels, boundary });
+    }
+    voids
+}
+
+/// The valid pixels 8-adjacent to a void's (sorted) pixels, sorted and
+/// deduplicated.
+fn boundary(pixels: &[u32], state: &[u8], w: usize, h: usize) -> Vec<u32> {
+    let mut boundary = Vec::new();
+    for &p in pixels {
+        let (c, row) = (p as usize % w, p as usize / w);
+        for dr in -1i64..=1 {
+            for dc in -1i64..=1 {
+                let (nc, nr) = (c as i64 + dc, row as i64 + dr);
+                if nc < 0 || nr < 0 || nc >= w as i64 || nr >= h as i64 {
+                    continue;
+                }
+                let q = nr as usize * w + nc as usize;
+                if state[q] == VALID {
+                    boundary.push(q as u32);
                 }
             }
         }
-        boundary.sort_unstable();
-        boundary.dedup();
-        voids.push(Void { pixels, boundary });
     }
-    drop(state);
-    drop(stack);
+    boundary.sort_unstable();
+    boundary.dedup();
+    boundary
+}
 
-    let data = &r.data;
-    let filled: Vec<Vec<f32>> = voids
+/// The inverse-distance-weighted value of every pixel of every void, from
+/// its (possibly thinned) boundary.
+fn interpolate(voids: &[Void], data: &[f32], w: usize) -> Vec<Vec<f32>> {
+    voids
         .par_iter()
         .map(|v| {
             let stride = (v.pixels.len() * v.boundary.len()).div_ceil(WORK_PER_VOID).max(1);
@@ -117,15 +141,7 @@ pub fn fill_voids(r: &mut Raster) -> usize {
                 })
                 .collect()
         })
-        .collect();
-    let mut count = 0;
-    for (v, vals) in voids.iter().zip(filled) {
-        for (&p, val) in v.pixels.iter().zip(vals) {
-            r.data[p as usize] = val;
-            count += 1;
-        }
-    }
-    count
+        .collect()
 }
 
 /// Depth-first flood over 4-neighbours in state [`VOID`], marking them

@@ -93,47 +93,15 @@ fn build_way(id: i64, w: &RawWay, c: &Collected, counts: &mut Counts) -> Option<
     Some(OsmObject { id: oid, tags: w.tags.clone(), geometry: OsmGeometry::Line(LineString(line)) })
 }
 
+/// Builds a multipolygon relation from its member ways, recording skips and
+/// repairs.
 fn build_relation(rel: &RawRelation, c: &Collected, counts: &mut Counts) -> Option<OsmObject> {
-    let mut seen = std::collections::HashSet::new();
-    let mut pieces: Vec<&[i64]> = Vec::new();
-    let mut inner: Vec<bool> = Vec::new();
-    let mut missing_members = false;
-    for (id, role) in &rel.members {
-        if !seen.insert(*id) {
-            continue;
-        }
-        match c.ways.get(id) {
-            Some(w) => {
-                pieces.push(&w.refs);
-                inner.push(*role == Role::Inner);
-            }
-            None => missing_members = true,
-        }
-    }
+    let (pieces, inner, missing_members) = member_ways(rel, c);
     if pieces.is_empty() {
         counts.skip(if missing_members { "missing member way" } else { "no way members" });
         return None;
     }
-    let joined = rings::join_by_id(&pieces);
-    let locate = |(ids, parts): &(Vec<i64>, Vec<usize>)| -> Option<(Vec<Coord<f64>>, bool)> {
-        let coords = ids.iter().map(|r| c.nodes.get(*r)).collect::<Option<Vec<_>>>()?;
-        Some((coords, parts.iter().all(|&p| inner[p])))
-    };
-    let mut closed: Vec<(Vec<Coord<f64>>, bool)> = Vec::new();
-    let mut missing_nodes = 0u64;
-    for ring in &joined.closed {
-        match locate(ring) {
-            Some(r) => closed.push(r),
-            None => missing_nodes += 1,
-        }
-    }
-    let mut open: Vec<(Vec<Coord<f64>>, bool)> = Vec::new();
-    for chain in &joined.open {
-        match locate(chain) {
-            Some(r) => open.push(r),
-            None => missing_nodes += 1,
-        }
-    }
+    let Located { mut closed, mut open, missing_nodes } = locate_rings(&pieces, &inner, c);
     let (gap_closed, gaps) = rings::close_gaps(&mut open, RING_GAP_TOLERANCE_DEG);
     closed.extend(gap_closed);
     if closed.is_empty() {
@@ -180,6 +148,64 @@ fn build_relation(rel: &RawRelation, c: &Collected, counts: &mut Counts) -> Opti
     })
 }
 
+/// The node ids of each distinct member way present, whether it is an inner
+/// member, and whether some member way is missing.
+fn member_ways<'a>(rel: &RawRelation, c: &'a Collected) -> (Vec<&'a [i64]>, Vec<bool>, bool) {
+    let mut seen = std::collections::HashSet::new();
+    let mut pieces: Vec<&[i64]> = Vec::new();
+    let mut inner: Vec<bool> = Vec::new();
+    let mut missing_members = false;
+    for (id, role) in &rel.members {
+        if !seen.insert(*id) {
+            continue;
+        }
+        match c.ways.get(id) {
+            Some(w) => {
+                pieces.push(&w.refs);
+                inner.push(*role == Role::Inner);
+            }
+            None => missing_members = true,
+        }
+    }
+    (pieces, inner, missing_members)
+}
+
+/// A relation's member ways joined into rings and chains, in coordinates;
+/// each carries the flag "made of inner members only".
+struct Located {
+    /// Closed rings.
+    closed: Vec<(Vec<Coord<f64>>, bool)>,
+    /// Open chains.
+    open: Vec<(Vec<Coord<f64>>, bool)>,
+    /// Rings and chains dropped for a missing node.
+    missing_nodes: u64,
+}
+
+/// Joins the member ways by node id and looks up their coordinates.
+fn locate_rings(pieces: &[&[i64]], inner: &[bool], c: &Collected) -> Located {
+    let joined = rings::join_by_id(pieces);
+    let locate = |(ids, parts): &(Vec<i64>, Vec<usize>)| -> Option<(Vec<Coord<f64>>, bool)> {
+        let coords = ids.iter().map(|r| c.nodes.get(*r)).collect::<Option<Vec<_>>>()?;
+        Some((coords, parts.iter().all(|&p| inner[p])))
+    };
+    let mut closed: Vec<(Vec<Coord<f64>>, bool)> = Vec::new();
+    let mut missing_nodes = 0u64;
+    for ring in &joined.closed {
+        match locate(ring) {
+            Some(r) => closed.push(r),
+            None => missing_nodes += 1,
+        }
+    }
+    let mut open: Vec<(Vec<Coord<f64>>, bool)> = Vec::new();
+    for chain in &joined.open {
+        match locate(chain) {
+            Some(r) => open.push(r),
+            None => missing_nodes += 1,
+        }
+    }
+    Located { closed, open, missing_nodes }
+}
+
 /// Whether a closed ring has at least three points that are not collinear
 /// (a symmetric bow-tie has zero signed area but is not degenerate).
 fn ring_ok(r: &[Coord<f64>]) -> bool {
@@ -204,59 +230,15 @@ pub(crate) fn make_area(
     drop_orphan_inner: bool,
     counts: &mut Counts,
 ) -> Option<MultiPolygon<f64>> {
-    let total = rings_in.len();
-    let (mut infos, mut flags): (Vec<RingInfo>, Vec<bool>) = rings_in
-        .into_iter()
-        .map(|(mut r, f)| {
-            r.dedup();
-            (r, f)
-        })
-        .filter(|(r, _)| ring_ok(r))
-        .map(|(r, f)| (RingInfo::new(r), f))
-        .unzip();
-    for _ in infos.len()..total {
-        counts.repair("dropped degenerate ring");
-    }
+    let (mut infos, flags) = clean_rings(rings_in, counts);
     if drop_orphan_inner && flags.iter().any(|f| *f) {
-        let nest = rings::nesting(&infos);
-        let keep: Vec<bool> = nest.iter().zip(&flags).map(|((depth, _), f)| !(*f && *depth == 0)).collect();
-        let mut k = keep.iter();
-        infos.retain(|_| *k.next().unwrap_or(&true));
-        for _ in 0..keep.iter().filter(|k| !**k).count() {
-            counts.repair("dropped inner ring without outer");
-        }
-        flags.clear();
+        drop_orphan_inner_rings(&mut infos, &flags, counts);
     }
     if infos.is_empty() {
         counts.skip("degenerate polygon");
         return None;
     }
-    let nest = rings::nesting(&infos);
-    // Shells are rings of even depth; holes attach to their direct parent
-    // when that parent is a shell.
-    let mut shell_of = vec![None; infos.len()];
-    let mut shells: Vec<usize> = Vec::new();
-    for (i, (depth, _)) in nest.iter().enumerate() {
-        if depth % 2 == 0 {
-            shell_of[i] = Some(shells.len());
-            shells.push(i);
-        }
-    }
-    let mut holes: Vec<Vec<usize>> = vec![Vec::new(); shells.len()];
-    for (i, (depth, parent)) in nest.iter().enumerate() {
-        if depth % 2 == 1 {
-            match parent.and_then(|p| shell_of[p]) {
-                Some(s) => holes[s].push(i),
-                None => {
-                    // Inconsistent nesting (crossing rings): keep as a shell,
-                    // the overlay below sorts it out.
-                    shell_of[i] = Some(shells.len());
-                    shells.push(i);
-                    holes.push(Vec::new());
-                }
-            }
-        }
-    }
+    let (shells, holes) = shells_and_holes(&rings::nesting(&infos));
     let mut taken: Vec<Option<Vec<Coord<f64>>>> =
         infos.iter_mut().map(|r| Some(std::mem::take(&mut r.coords))).collect();
     let polys: Vec<Polygon<f64>> = shells
@@ -280,6 +262,65 @@ pub(crate) fn make_area(
         }
     }
     Some(mp.orient(geo::orient::Direction::Default))
+}
+
+/// The rings without repeated points, degenerate ones dropped (and counted),
+/// with their flags.
+fn clean_rings(rings_in: Vec<(Vec<Coord<f64>>, bool)>, counts: &mut Counts) -> (Vec<RingInfo>, Vec<bool>) {
+    let total = rings_in.len();
+    let (infos, flags): (Vec<RingInfo>, Vec<bool>) = rings_in
+        .into_iter()
+        .map(|(mut r, f)| {
+            r.dedup();
+            (r, f)
+        })
+        .filter(|(r, _)| ring_ok(r))
+        .map(|(r, f)| (RingInfo::new(r), f))
+        .unzip();
+    for _ in infos.len()..total {
+        counts.repair("dropped degenerate ring");
+    }
+    (infos, flags)
+}
+
+/// Drops (and counts) the flagged rings that no other ring contains.
+fn drop_orphan_inner_rings(infos: &mut Vec<RingInfo>, flags: &[bool], counts: &mut Counts) {
+    let nest = rings::nesting(infos);
+    let keep: Vec<bool> = nest.iter().zip(flags).map(|((depth, _), f)| !(*f && *depth == 0)).collect();
+    let mut k = keep.iter();
+    infos.retain(|_| *k.next().unwrap_or(&true));
+    for _ in 0..keep.iter().filter(|k| !**k).count() {
+        counts.repair("dropped inner ring without outer");
+    }
+}
+
+/// The shells (rings of even depth) and the holes of each: holes attach to
+/// their direct parent when that parent is a shell.
+fn shells_and_holes(nest: &[(usize, Option<usize>)]) -> (Vec<usize>, Vec<Vec<usize>>) {
+    let mut shell_of = vec![None; nest.len()];
+    let mut shells: Vec<usize> = Vec::new();
+    for (i, (depth, _)) in nest.iter().enumerate() {
+        if depth % 2 == 0 {
+            shell_of[i] = Some(shells.len());
+            shells.push(i);
+        }
+    }
+    let mut holes: Vec<Vec<usize>> = vec![Vec::new(); shells.len()];
+    for (i, (depth, parent)) in nest.iter().enumerate() {
+        if depth % 2 == 1 {
+            match parent.and_then(|p| shell_of[p]) {
+                Some(s) => holes[s].push(i),
+                None => {
+                    // Inconsistent nesting (crossing rings): keep as a shell,
+                    // the overlay in `make_area` sorts it out.
+                    shell_of[i] = Some(shells.len());
+                    shells.push(i);
+                    holes.push(Vec::new());
+                }
+            }
+        }
+    }
+    (shells, holes)
 }
 
 #[cfg(test)]

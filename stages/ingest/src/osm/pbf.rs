@@ -211,11 +211,46 @@ fn in_sorted(ids: &[i64], lo: i64, hi: i64) -> bool {
     i < ids.len() && ids[i] <= hi
 }
 
+/// The id range of the ways (or nodes) of each blob that has some, by blob index.
+type Ranges = Vec<(usize, (i64, i64))>;
+
 /// Reads a PBF file.
 pub(crate) fn read(path: &Path, opts: &ReadOptions) -> Result<Collected, OsmError> {
     let mut c = Collected::default();
     let t0 = std::time::Instant::now();
-    // Pass 1: everything but node locations.
+    let (way_ranges, node_ranges) = read_elements(path, opts, &mut c)?;
+    c.relations.sort_by_key(|r| r.id);
+    tracing::debug!(
+        "{}: pass 1 (ways, relations) {:.1} ms: {} wanted ways, {} candidate relations",
+        path.display(),
+        t0.elapsed().as_secs_f64() * 1e3,
+        c.ways.len(),
+        c.relations.len()
+    );
+    let missing = read_member_ways(path, &way_ranges, &mut c)?;
+    c.resolve_old_style(opts.wanted);
+    tracing::debug!(
+        "{}: pass 2 (member ways) done at {:.1} ms: {} member ways missing from pass 1",
+        path.display(),
+        t0.elapsed().as_secs_f64() * 1e3,
+        missing
+    );
+    let (index, node_blobs) = read_node_locations(path, &node_ranges, &c)?;
+    tracing::debug!(
+        "{}: pass 3 (node locations) done at {:.1} ms: {} nodes needed, {} of {} node blobs decoded",
+        path.display(),
+        t0.elapsed().as_secs_f64() * 1e3,
+        index.len(),
+        node_blobs,
+        node_ranges.len()
+    );
+    c.nodes = index;
+    Ok(c)
+}
+
+/// Pass 1: everything but node locations, into `c`; returns the way and
+/// node id ranges of the blobs.
+fn read_elements(path: &Path, opts: &ReadOptions, c: &mut Collected) -> Result<(Ranges, Ranges), OsmError> {
     let blocks = pass(path, |_| true, |b| pass1_block(b, opts))?;
     let mut way_ranges = Vec::new();
     let mut node_ranges = Vec::new();
@@ -236,16 +271,12 @@ pub(crate) fn read(path: &Path, opts: &ReadOptions) -> Result<Collected, OsmErro
         c.relations.extend(p.relation_list);
         c.points.extend(p.points.into_iter().map(|(id, t, at)| point_object(id, t, at)));
     }
-    c.relations.sort_by_key(|r| r.id);
-    tracing::debug!(
-        "{}: pass 1 (ways, relations) {:.1} ms: {} wanted ways, {} candidate relations",
-        path.display(),
-        t0.elapsed().as_secs_f64() * 1e3,
-        c.ways.len(),
-        c.relations.len()
-    );
+    Ok((way_ranges, node_ranges))
+}
 
-    // Pass 2: member ways of candidate relations not kept in pass 1.
+/// Pass 2: the member ways of candidate relations not kept in pass 1, into
+/// `c`; returns how many there were.
+fn read_member_ways(path: &Path, way_ranges: &Ranges, c: &mut Collected) -> Result<usize, OsmError> {
     let mut missing: Vec<i64> = c
         .relations
         .iter()
@@ -281,15 +312,12 @@ pub(crate) fn read(path: &Path, opts: &ReadOptions) -> Result<Collected, OsmErro
             }
         }
     }
-    c.resolve_old_style(opts.wanted);
-    tracing::debug!(
-        "{}: pass 2 (member ways) done at {:.1} ms: {} member ways missing from pass 1",
-        path.display(),
-        t0.elapsed().as_secs_f64() * 1e3,
-        missing.len()
-    );
+    Ok(missing.len())
+}
 
-    // Pass 3: locations of the needed nodes.
+/// Pass 3: the locations of the nodes `c` needs; returns them and how many
+/// node blobs were decoded.
+fn read_node_locations(path: &Path, node_ranges: &Ranges, c: &Collected) -> Result<(NodeIndex, usize), OsmError> {
     let mut index = NodeIndex::for_ids(c.needed_node_ids());
     let node_blobs: Vec<usize> =
         node_ranges.iter().filter(|(_, (lo, hi))| index.any_in_range(*lo, *hi)).map(|(i, _)| *i).collect();
@@ -323,14 +351,5 @@ pub(crate) fn read(path: &Path, opts: &ReadOptions) -> Result<Collected, OsmErro
             }
         }
     }
-    tracing::debug!(
-        "{}: pass 3 (node locations) done at {:.1} ms: {} nodes needed, {} of {} node blobs decoded",
-        path.display(),
-        t0.elapsed().as_secs_f64() * 1e3,
-        index.len(),
-        node_blobs.len(),
-        node_ranges.len()
-    );
-    c.nodes = index;
-    Ok(c)
+    Ok((index, node_blobs.len()))
 }

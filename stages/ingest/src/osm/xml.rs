@@ -76,6 +76,7 @@ fn num<T: std::str::FromStr>(
     v.trim().parse().map_err(|_| xml_err(path, pos, format!("<{elem}> has invalid {key}=\"{v}\"")))
 }
 
+/// Reads the whole document into [`Parsed`], element by element.
 fn parse(path: &Path, input: impl std::io::BufRead, opts: &ReadOptions) -> Result<Parsed, OsmError> {
     let mut reader = Reader::from_reader(input);
     let mut buf = Vec::new();
@@ -122,69 +123,91 @@ fn parse(path: &Path, input: impl std::io::BufRead, opts: &ReadOptions) -> Resul
             continue;
         }
         let a = attrs(path, pos, &e)?;
-        match name.as_str() {
-            "node" | "way" | "relation" => {
+        if matches!(name.as_str(), "node" | "way" | "relation") {
+            finish(std::mem::replace(&mut cur, Current::None), &mut p, opts);
+            cur = open_element(path, pos, &name, &a, &mut p)?;
+            if empty {
                 finish(std::mem::replace(&mut cur, Current::None), &mut p, opts);
-                let id: i64 = num(path, pos, &a, "node/way/relation", "id")?;
-                let deleted = get(&a, "action") == Some("delete") || get(&a, "visible") == Some("false");
-                cur = match name.as_str() {
-                    _ if deleted => Current::None,
-                    "node" => {
-                        let lat: f64 = num(path, pos, &a, "node", "lat")?;
-                        let lon: f64 = num(path, pos, &a, "node", "lon")?;
-                        let at = valid_lon_lat(lon, lat).then_some(Coord { x: lon, y: lat });
-                        if at.is_none() {
-                            p.bad_coords += 1;
-                        }
-                        Current::Node { id, at, tags: Vec::new() }
-                    }
-                    "way" => Current::Way { id, refs: Vec::new(), tags: Vec::new() },
-                    _ => Current::Relation { id, members: Vec::new(), tags: Vec::new() },
-                };
-                if empty {
-                    finish(std::mem::replace(&mut cur, Current::None), &mut p, opts);
-                }
             }
-            "tag" => {
-                let k = get(&a, "k").ok_or_else(|| xml_err(path, pos, "<tag> without k=\"…\""))?;
-                let v = get(&a, "v").unwrap_or("");
-                let kv = (k.to_string(), v.to_string());
-                match &mut cur {
-                    Current::Node { tags, .. } | Current::Way { tags, .. } | Current::Relation { tags, .. } => {
-                        tags.push(kv)
-                    }
-                    Current::None => {}
-                }
-            }
-            "nd" => {
-                if let Current::Way { refs, .. } = &mut cur {
-                    refs.push(num(path, pos, &a, "nd", "ref")?);
-                }
-            }
-            "member" => {
-                if let Current::Relation { members, .. } = &mut cur {
-                    let r: i64 = num(path, pos, &a, "member", "ref")?;
-                    if get(&a, "type") == Some("way") {
-                        members.push((r, Role::parse(get(&a, "role").unwrap_or(""))));
-                    }
-                }
-            }
-            _ => {}
+        } else {
+            child_element(path, pos, &name, &a, &mut cur)?;
         }
         buf.clear();
     }
-    if !root_seen {
-        return Err(xml_err(path, reader.buffer_position(), "no <osm> element: the file is empty or not OSM XML"));
-    }
-    if depth > 0 {
-        return Err(xml_err(
-            path,
-            reader.buffer_position(),
-            "unexpected end of file inside an element: the file is truncated",
-        ));
-    }
+    check_complete(path, reader.buffer_position(), root_seen, depth)?;
     finish(cur, &mut p, opts);
     Ok(p)
+}
+
+/// The node, way or relation an element with attributes `a` starts
+/// ([`Current::None`] if it is deleted); counts invalid node coordinates.
+fn open_element(
+    path: &Path,
+    pos: u64,
+    name: &str,
+    a: &[(String, String)],
+    p: &mut Parsed,
+) -> Result<Current, OsmError> {
+    let id: i64 = num(path, pos, a, "node/way/relation", "id")?;
+    let deleted = get(a, "action") == Some("delete") || get(a, "visible") == Some("false");
+    Ok(match name {
+        _ if deleted => Current::None,
+        "node" => {
+            let lat: f64 = num(path, pos, a, "node", "lat")?;
+            let lon: f64 = num(path, pos, a, "node", "lon")?;
+            let at = valid_lon_lat(lon, lat).then_some(Coord { x: lon, y: lat });
+            if at.is_none() {
+                p.bad_coords += 1;
+            }
+            Current::Node { id, at, tags: Vec::new() }
+        }
+        "way" => Current::Way { id, refs: Vec::new(), tags: Vec::new() },
+        _ => Current::Relation { id, members: Vec::new(), tags: Vec::new() },
+    })
+}
+
+/// Adds a `<tag>`, `<nd>` or `<member>` to the element being read (other
+/// elements are ignored).
+fn child_element(path: &Path, pos: u64, name: &str, a: &[(String, String)], cur: &mut Current) -> Result<(), OsmError> {
+    match name {
+        "tag" => {
+            let k = get(a, "k").ok_or_else(|| xml_err(path, pos, "<tag> without k=\"…\""))?;
+            let v = get(a, "v").unwrap_or("");
+            let kv = (k.to_string(), v.to_string());
+            match cur {
+                Current::Node { tags, .. } | Current::Way { tags, .. } | Current::Relation { tags, .. } => {
+                    tags.push(kv)
+                }
+                Current::None => {}
+            }
+        }
+        "nd" => {
+            if let Current::Way { refs, .. } = cur {
+                refs.push(num(path, pos, a, "nd", "ref")?);
+            }
+        }
+        "member" => {
+            if let Current::Relation { members, .. } = cur {
+                let r: i64 = num(path, pos, a, "member", "ref")?;
+                if get(a, "type") == Some("way") {
+                    members.push((r, Role::parse(get(a, "role").unwrap_or(""))));
+                }
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// An error unless the document had a root element and ended outside any element.
+fn check_complete(path: &Path, end: u64, root_seen: bool, depth: usize) -> Result<(), OsmError> {
+    if !root_seen {
+        return Err(xml_err(path, end, "no <osm> element: the file is empty or not OSM XML"));
+    }
+    if depth > 0 {
+        return Err(xml_err(path, end, "unexpected end of file inside an element: the file is truncated"));
+    }
+    Ok(())
 }
 
 fn finish(cur: Current, p: &mut Parsed, opts: &ReadOptions) {
