@@ -3,11 +3,11 @@
 //! The binary is a thin CLI over this library:
 //! * [`pipeline`] wires the stages (crates under `stages/`) into one DAG;
 //! * [`dag`] runs a DAG against the content-addressed cache (`cache/`);
-//! * [`build`] is what `landscaper build` does: run, then write the outputs;
+//! * [`build`](mod@build) is what `landscaper build` does: run, then write the outputs;
 //! * [`debug`] writes `--debug-geojson` files;
 //! * [`report`] writes `report.json` and the terminal table;
 //! * [`progress`] draws progress bars;
-//! * [`slice`] compares a build's estimates with PrusaSlicer's.
+//! * [`slice`](mod@slice) compares a build's estimates with PrusaSlicer's.
 pub mod build;
 pub mod dag;
 pub mod debug;

@@ -3,7 +3,7 @@
 //! bincode 2.0.1 through its serde bridge, with the standard (varint,
 //! little-endian) configuration. bincode 3.0.0 on crates.io is a tombstone that
 //! does not compile, so the workspace pins `=2.0.1`; swapping the codec means
-//! changing only this module (and bumping [`CODEC_VERSION`], which is part of
+//! changing only this module (and bumping `CODEC_VERSION`, which is part of
 //! every blob header, so old blobs are recomputed rather than misread).
 
 use serde::{de::DeserializeOwned, Serialize};

@@ -1,21 +1,25 @@
 //! The design stage (paper §4.1, §6, §7): printable solids from pieces.
 //!
-//! This crate holds the geometric core the stage is assembled from:
+//! [`design`] turns every piece of the segment stage into closed, printable
+//! solids ([`Designed`]). The crate is built as rooms, one per kind of solid:
 //!
-//! * [`solid`]: 2.5D solids closed by construction ([`extrude`] a footprint
-//!   between a bottom and a top [`Surface`]), and the simple surfaces
-//!   ([`Flat`], [`Offset`]); [`tin`]: the terrain surface ([`TinSurface`]).
-//! * [`footprint`] (cleaning footprint rings), [`cut`] (cutting the surfaces'
-//!   breaklines at the footprint boundary), [`planar`] (the 2D constrained
-//!   triangulation of a footprint), [`seggrid`] (a spatial index of segments).
-//! * [`stepped`]: base solids whose top steps down into the beds of the
-//!   feature layers ([`extrude_stepped`]); [`offset`]: the fit offsets.
-//! * [`shell`]: thin shells on pillars for tall base pieces (§7.2);
-//!   [`measure`]: a solid's measures for print estimates.
-//! * [`stage`]: the stage function [`design`]; [`types`]: what it hands on;
-//!   `piece.rs`: one segment piece made into its solids.
-//! * [`check`]: the project's mesh checker, run on every output piece.
+//! * `kernel/`: 2.5D solids closed by construction ([`extrude`] a footprint
+//!   between a bottom and a top [`Surface`]: [`Flat`], [`Offset`], the
+//!   terrain [`TinSurface`]), footprint cleaning, breakline cutting, the
+//!   footprint's constrained triangulation, welding, the mesh checker
+//!   ([`check()`]) and a solid's measures ([`measure()`]);
+//! * `base/`: base pieces whose top steps down into the beds of the feature
+//!   layers, over a flat bottom or a shell's underside;
+//! * `shell.rs`: thin shells on pillars for tall base pieces (§7.2,
+//!   [`PillarParams`]);
+//! * `codes/`: placing a piece's code and cutting it into the bottom
+//!   ([`LabelParams`]);
+//! * [`offset`]: the fit offsets; `piece.rs`: one segment piece made into
+//!   its solids; `stage.rs`: the stage;
 //! * [`stl`] and [`threemf`]: the output formats.
+//!
+//! Trees, roofs and stencils (design part 2) get rooms of their own beside
+//! `base/` and `shell.rs`.
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]

@@ -58,7 +58,7 @@ pub fn grow(mp: &MultiPolygon<f64>, d: f64) -> MultiPolygon<f64> {
 /// piece shrunk by half of it all round, from its layer's outline, from its
 /// cuts to the pieces next to it and from the boundaries it shares with
 /// other layers. Its bed reaches the other half beyond the layer's outline
-/// ([`crate::base::beds`]), and each neighbour gives up its own half, so whatever
+/// (`base/beds.rs`), and each neighbour gives up its own half, so whatever
 /// the piece meets is `clearance` away. Returns the footprint and the
 /// number of slivers dropped.
 pub fn layer_footprint(piece: &MultiPolygon<f64>, clearance: f64) -> (MultiPolygon<f64>, usize) {

@@ -32,7 +32,7 @@ fn round(d: f64) -> BufferStyle<f64> {
 }
 
 /// The parts of `area` narrower than `min_width_mm` (less
-/// [`THIN_TOLERANCE_MM`]): those a disc of that diameter cannot reach (a
+/// `THIN_TOLERANCE_MM`): those a disc of that diameter cannot reach (a
 /// morphological opening), except the convex corners the opening rounds.
 pub fn thin_parts(area: &MultiPolygon<f64>, min_width_mm: f64) -> MultiPolygon<f64> {
     let r = min_width_mm / 2.0 - THIN_TOLERANCE_MM;

@@ -1,9 +1,9 @@
 //! 2.5D solids closed by construction: a footprint polygon extruded between a
 //! bottom and a top surface, with vertical walls.
 //!
-//! The footprint is cleaned ([`crate::kernel::footprint`]), the surfaces' breaklines
-//! are cut at its boundary ([`crate::kernel::cut`]) and one constrained triangulation
-//! of it is made ([`crate::kernel::planar`]). The top cap is that triangulation lifted
+//! The footprint is cleaned (`footprint.rs`), the surfaces' breaklines are
+//! cut at its boundary (`cut.rs`) and one constrained triangulation of it is
+//! made (`planar.rs`). The top cap is that triangulation lifted
 //! by the top surface; because every breakline (TIN edge) is an edge of it and
 //! every vertex lies on the surface, the top is the surface restricted to the
 //! footprint. The bottom cap is the same triangulation lifted by the bottom

@@ -95,7 +95,7 @@ const MAX_JOINED_SAMPLES: usize = 400_000_000;
 /// (bilinearly) onto the lattice of the finest of them, in its CRS,
 /// extended over all of them; where several cover a sample the first valid
 /// one in input order wins. `None` if that lattice would exceed
-/// [`MAX_JOINED_SAMPLES`]. Rows in parallel.
+/// `MAX_JOINED_SAMPLES`. Rows in parallel.
 pub fn warp_together(rasters: &[Raster]) -> Option<Raster> {
     let finest = (0..rasters.len())
         .min_by(|&a, &b| super::native_spacing_m(&rasters[a]).total_cmp(&super::native_spacing_m(&rasters[b])))?;
