@@ -16,8 +16,9 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The source folders of every crate: `src/` and `stages/*/src`, `cache/src`.
-fn crate_srcs() -> Vec<PathBuf> {
+/// The source folder of every crate (`src/`, `cache/src`, `stages/*/src`)
+/// with its Rust files.
+fn crate_srcs() -> Vec<(PathBuf, Vec<PathBuf>)> {
     let mut dirs = vec![root().join("src"), root().join("cache/src")];
     let mut stages: Vec<_> = fs::read_dir(root().join("stages"))
         .unwrap()
@@ -26,7 +27,13 @@ fn crate_srcs() -> Vec<PathBuf> {
         .collect();
     stages.sort();
     dirs.extend(stages);
-    dirs
+    dirs.into_iter()
+        .map(|d| {
+            let mut files = Vec::new();
+            rust_files(&d, &mut files);
+            (d, files)
+        })
+        .collect()
 }
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -201,9 +208,7 @@ fn long_functions(path: &Path, src: &str) -> Vec<(String, usize)> {
 #[test]
 fn no_function_is_over_80_lines() {
     let mut long = Vec::new();
-    for dir in crate_srcs() {
-        let mut files = Vec::new();
-        rust_files(&dir, &mut files);
+    for (_, files) in crate_srcs() {
         for f in files {
             let src = fs::read_to_string(&f).unwrap();
             let rel = f.strip_prefix(root()).unwrap().to_path_buf();
@@ -267,9 +272,7 @@ fn module_of(src: &Path, file: &Path) -> Option<String> {
 #[test]
 fn no_module_imports_one_that_imports_it() {
     let mut cycles = Vec::new();
-    for dir in crate_srcs() {
-        let mut files = Vec::new();
-        rust_files(&dir, &mut files);
+    for (dir, files) in crate_srcs() {
         let mut names: BTreeMap<String, usize> = BTreeMap::new();
         for f in &files {
             if let Some(m) = module_of(&dir, f) {

@@ -4,7 +4,7 @@
 
 use std::f64::consts::TAU;
 
-use landscaper_geom::{point_in_ring as inside, point_segment_distance};
+use landscaper_geom::{point_in_ring, point_segment_distance};
 
 use super::osm::{OsmBuilder, Role};
 use super::terrain::{axis, cos, dist_polyline, hash, lake_point, sin, stream_line};
@@ -250,8 +250,8 @@ fn houses(village: &[[f64; 2]], park: &[[f64; 2]], clear: &[Clear]) -> Vec<Vec<[
             (dx * dx + dy * dy).sqrt() >= radius + rq + 1.5
         });
         let ok_clear = clear.iter().all(|l| dist_polyline(c, &l.line) >= l.half_width + radius + 2.0);
-        let ok_village = inside(c, village) && dist_ring(c, village) >= radius + 2.0;
-        let ok_park = !inside(c, park) && dist_ring(c, park) >= radius + 2.0;
+        let ok_village = point_in_ring(c, village) && dist_ring(c, village) >= radius + 2.0;
+        let ok_park = !point_in_ring(c, park) && dist_ring(c, park) >= radius + 2.0;
         if !(ok_house && ok_clear && ok_village && ok_park) {
             continue;
         }

@@ -20,7 +20,7 @@
 use crate::cut::RawPiece;
 use crate::fit::{fits, Printable};
 use crate::geom::Pt;
-use landscaper_geom::convex_hull as hull;
+use landscaper_geom::convex_hull;
 use std::collections::BTreeSet;
 
 struct Group {
@@ -63,7 +63,7 @@ fn groups(pieces: &[RawPiece], adj: &[(usize, usize)]) -> Vec<Group> {
         .enumerate()
         .map(|(i, p)| Group {
             members: vec![i],
-            hull: hull(p.rings[0].iter().copied()),
+            hull: convex_hull(p.rings[0].iter().copied()),
             area: p.area,
             nbrs: BTreeSet::new(),
             alive: true,
@@ -90,7 +90,7 @@ fn merge_neighbours(g: &mut [Group], area: Printable) {
             cand.sort_by(|&a, &b| g[a].area.total_cmp(&g[b].area).then(a.cmp(&b)));
             let mut absorbed = false;
             for y in cand {
-                let h = hull(g[x].hull.iter().chain(&g[y].hull).copied());
+                let h = convex_hull(g[x].hull.iter().chain(&g[y].hull).copied());
                 if fits(&h, area) {
                     absorb(g, x, y, h);
                     absorbed = true;
@@ -126,7 +126,7 @@ fn group_small(g: &mut [Group], pieces: &[RawPiece], area: Printable, min_piece_
     let mut open: Option<usize> = None;
     for &y in &small {
         if let Some(x) = open.filter(|&x| home(&g[x], pieces) == home(&g[y], pieces)) {
-            let h = hull(g[x].hull.iter().chain(&g[y].hull).copied());
+            let h = convex_hull(g[x].hull.iter().chain(&g[y].hull).copied());
             if fits(&h, area) {
                 absorb(g, x, y, h);
                 continue;
@@ -158,7 +158,7 @@ fn join_nearest(g: &mut [Group], pieces: &[RawPiece], area: Printable, min_piece
             .collect();
         cand.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         for (_, x) in cand {
-            let h = hull(g[x].hull.iter().chain(&g[y].hull).copied());
+            let h = convex_hull(g[x].hull.iter().chain(&g[y].hull).copied());
             if fits(&h, area) {
                 absorb(g, x, y, h);
                 break;

@@ -11,6 +11,7 @@ use std::collections::HashMap;
 
 use geo::{Area, BooleanOps, Buffer, Simplify};
 use geo_types::{Coord, MultiPolygon, Polygon};
+use landscaper_geom::point_segment_distance2;
 use landscaper_model::width::{thin_parts, Thinned};
 use rayon::prelude::*;
 
@@ -202,7 +203,11 @@ impl Edges {
     }
 
     fn near(&self, c: Coord<f64>) -> bool {
-        self.cells.get(&Self::key(c)).is_some_and(|segs| segs.iter().any(|s| dist2(c, s) <= TOUCH_MM * TOUCH_MM))
+        self.cells.get(&Self::key(c)).is_some_and(|segs| {
+            segs.iter().any(|s| {
+                point_segment_distance2([c.x, c.y], &[[s[0].x, s[0].y], [s[1].x, s[1].y]]) <= TOUCH_MM * TOUCH_MM
+            })
+        })
     }
 
     /// The length of `sliver`'s boundary within [`TOUCH_MM`] of these
@@ -226,16 +231,6 @@ impl Edges {
         }
         len
     }
-}
-
-/// The squared distance from `c` to the segment `s`.
-fn dist2(c: Coord<f64>, s: &[Coord<f64>; 2]) -> f64 {
-    let (a, b) = (s[0], s[1]);
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
-    let l2 = dx * dx + dy * dy;
-    let t = if l2 > 0.0 { (((c.x - a.x) * dx + (c.y - a.y) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
-    let (px, py) = (a.x + t * dx - c.x, a.y + t * dy - c.y);
-    px * px + py * py
 }
 
 /// The neighbour (by index) sharing the longest boundary with `sliver`, at

@@ -9,6 +9,8 @@
 
 use std::collections::HashMap;
 
+use landscaper_geom::cross;
+
 /// How far (mm) a pinch copy is moved into its fan, at most. Below the 1 µm
 /// tolerance of the model's dimensions, above the checker's 0.2 µm snapping.
 const SHIFT_MM: f64 = 5e-4;
@@ -27,10 +29,6 @@ struct Fan {
     tris: Vec<u32>,
     level: usize,
     local_max: bool,
-}
-
-fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
 
 /// The shifted corners `(triangle, vertex) → copy` of all pinch points.
@@ -150,7 +148,7 @@ fn shift_into(points: &[[f64; 2]], tris: &[[u32; 3]], v: u32, fan: &[u32]) -> Op
         d = [d[0] + m[0] / len, d[1] + m[1] / len];
         let k = tr.iter().position(|&x| x == v)?;
         let (a, b) = (points[tr[(k + 1) % 3] as usize], points[tr[(k + 2) % 3] as usize]);
-        reach = reach.min(orient(a, b, p).abs() / (b[0] - a[0]).hypot(b[1] - a[1]));
+        reach = reach.min(cross(a, b, p).abs() / (b[0] - a[0]).hypot(b[1] - a[1]));
     }
     let len = d[0].hypot(d[1]);
     if len < 1e-9 {
@@ -164,7 +162,7 @@ fn shift_into(points: &[[f64; 2]], tris: &[[u32; 3]], v: u32, fan: &[u32]) -> Op
         }
         let ok = fan.iter().all(|&t| {
             let tr = tris[t as usize].map(|x| if x == v { q } else { points[x as usize] });
-            orient(tr[0], tr[1], tr[2]) > 1e-12
+            cross(tr[0], tr[1], tr[2]) > 1e-12
         });
         if ok {
             return Some(q);
