@@ -108,9 +108,11 @@ pub fn design_params(cfg: &Config) -> DesignParams {
         labels: cfg.labels.engrave.then_some(landscaper_design::LabelParams {
             depth_mm: cfg.labels.depth_mm,
             stroke_mm: cfg.labels.stroke_mm,
+            min_stroke_mm: cfg.labels.min_stroke_mm,
             min_height_mm: cfg.labels.min_height_mm,
             max_height_mm: cfg.labels.max_height_mm,
             margin_mm: cfg.labels.margin_mm,
+            min_margin_mm: cfg.labels.min_margin_mm,
         }),
         pillars: landscaper_design::PillarParams {
             enabled: cfg.pillars.enabled,
@@ -145,7 +147,6 @@ pub fn segment_params(cfg: &Config) -> SegParams {
         margin_mm: cfg.printer.margin_mm,
         rotations: cfg.segmentation.rotations,
         translations: cfg.segmentation.translations,
-        min_piece_area_mm2: cfg.segmentation.min_piece_area_mm2,
         min_printable_area_mm2: cfg.segmentation.min_printable_area_mm2,
         min_width_mm: cfg
             .features
@@ -158,6 +159,11 @@ pub fn segment_params(cfg: &Config) -> SegParams {
             .filter(|c| c.kind == landscaper_model::FeatureKind::Building)
             .map(|c| c.name.clone())
             .collect(),
+        grid: match cfg.segmentation.grid {
+            landscaper_model::config::GridMode::Feature => landscaper_segment::GridMode::Feature,
+            landscaper_model::config::GridMode::Layer => landscaper_segment::GridMode::Layer,
+        },
+        compare: cfg.segmentation.compare,
     }
 }
 

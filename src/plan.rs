@@ -8,8 +8,8 @@
 //!   before it in the priorities (what the mark stage decides);
 //! * every layer is cut on the plain grid at the region's corner (the
 //!   segment stage's configuration 0) into cells of the segment stage's
-//!   size; in a cell, each part of at least `min_piece_area_mm2` is a piece
-//!   and the smaller ones are one piece together;
+//!   size, the parts that fit the bed as they are left whole; every
+//!   connected part in a cell is a piece;
 //! * a base piece is the region in a cell, as tall as the terrain over it;
 //!   a layer piece is its layer's thickness over the terrain, and needs
 //!   support and a raft where the terrain under it rises more than a
@@ -22,7 +22,7 @@
 //! On the examples it comes within 30 % of what the build reports (tested).
 
 use geo::{Area, BooleanOps, BoundingRect, Centroid, Contains, Euclidean, Length};
-use geo_types::{coord, MultiPolygon, Point, Polygon, Rect};
+use geo_types::{coord, MultiPolygon, Point, Rect};
 use landscaper_design::Measures;
 use landscaper_ingest::Ingested;
 use landscaper_model::config::Bed;
@@ -55,10 +55,8 @@ struct Part {
     estimate: PieceEstimate,
 }
 
-/// The plain grid at the region's corner: its box, the cell side, the cells.
+/// The plain grid at the region's corner: its cells.
 struct Cells {
-    rb: Rect<f64>,
-    cell: f64,
     cells: Vec<Rect<f64>>,
 }
 
@@ -70,7 +68,7 @@ pub fn plan(cfg: &Config, ing: &Ingested) -> Plan {
     let (Ok(cell), Some(rb)) = (landscaper_segment::cell_mm(&segment_params(cfg)), t.region.bounding_rect()) else {
         return Plan::default();
     };
-    let g = Cells { rb, cell, cells: grid(rb, cell) };
+    let g = Cells { cells: grid(rb, cell) };
     let region = MultiPolygon(vec![t.region.clone()]);
     let mut parts: Vec<Part> = g
         .cells
@@ -88,9 +86,7 @@ pub fn plan(cfg: &Config, ing: &Ingested) -> Plan {
 }
 
 /// The pieces of one layer: each part that fits the bed whole, larger ones
-/// one per cell they cover (the parts of a cell merge), and the small parts
-/// of a cell together, or joined to a neighbour when they are too small even
-/// together.
+/// cut into one piece per connected part in each cell they cover.
 fn layer_pieces(
     cfg: &Config,
     fc: &landscaper_model::FeatureClass,
@@ -105,31 +101,19 @@ fn layer_pieces(
     let [w, d] = sorted(printable(params));
     let fits = |b: [f64; 2]| sorted(b)[0] <= w && sorted(b)[1] <= d;
     let mut parts = Vec::new();
-    let mut small: Vec<Vec<Polygon<f64>>> = vec![Vec::new(); g.cells.len()];
     for c in area.0.into_iter().filter(|c| c.unsigned_area() >= s.min_printable_area_mm2) {
         let mp = MultiPolygon(vec![c]);
-        if mp.unsigned_area() < s.min_piece_area_mm2 {
-            let home = mp.centroid().map(|p| cell_of(g.rb, g.cell, p)).unwrap_or(0).min(g.cells.len() - 1);
-            small[home].extend(mp.0);
-        } else if fits(size(&mp)) {
+        if fits(size(&mp)) {
             parts.push(part(&mp));
         } else {
             let cut: Vec<Part> = g
                 .cells
                 .par_iter()
-                .map(|r| mp.intersection(&MultiPolygon(vec![r.to_polygon()])))
-                .filter(|q| q.unsigned_area() >= s.min_piece_area_mm2)
-                .map(|q| part(&q))
+                .flat_map_iter(|r| mp.intersection(&MultiPolygon(vec![r.to_polygon()])).0)
+                .filter(|q| q.unsigned_area() >= s.min_printable_area_mm2)
+                .map(|q| part(&MultiPolygon(vec![q])))
                 .collect();
             parts.extend(cut);
-        }
-    }
-    let total: f64 = small.iter().flatten().map(|q| q.unsigned_area()).sum();
-    for group in small.into_iter().filter(|g| !g.is_empty()).map(MultiPolygon) {
-        // (a layer of only tiny parts is one piece: the first group, the rest joining it)
-        let alone = parts.is_empty() && total < s.min_piece_area_mm2;
-        if group.unsigned_area() >= s.min_piece_area_mm2 || alone {
-            parts.push(part(&group));
         }
     }
     parts
@@ -145,14 +129,6 @@ fn printable(p: &PackParams) -> [f64; 2] {
         Bed::Rectangle([w, d]) => [w - 2.0 * p.margin_mm, d - 2.0 * p.margin_mm],
         Bed::Circle(c) => [(c - 2.0 * p.margin_mm) / std::f64::consts::SQRT_2; 2],
     }
-}
-
-/// The index into [`grid`]'s cells of the cell holding `p`.
-fn cell_of(rb: Rect<f64>, cell: f64, p: Point<f64>) -> usize {
-    let nx = (rb.width() / cell).ceil().max(1.0) as usize;
-    let i = ((p.x() - rb.min().x) / cell).floor().max(0.0) as usize;
-    let j = ((p.y() - rb.min().y) / cell).floor().max(0.0) as usize;
-    j * nx + i.min(nx - 1)
 }
 
 /// The cells of the plain grid at the corner of `rb` that cover it.

@@ -238,11 +238,26 @@ fn check_config(cfg: Config, slice: Slice) {
             assert!(!pillar.footprint.intersects(&other.footprint), "{} and {} overlap", pillar.code, other.code);
         }
     }
+    assert_codes(d);
     check_sessions(&cfg, &report, &out, d, run.output(p.pack).unwrap(), slice);
     if !cfg.pillars.enabled {
         // (the estimate takes the base as solid pieces, and says so)
         assert_estimate(&cfg, &report, opts.cache_dir.as_deref());
     }
+}
+
+/// At least 90 % of the layer pieces whose footprint holds an 8 mm circle
+/// have their code engraved.
+fn assert_codes(d: &Designed) {
+    let room = |p: &DesignedPiece| {
+        p.footprint.0.iter().map(|q| landscaper_geom::pole_of_inaccessibility(q, 0.05, 20_000).1).fold(0.0, f64::max)
+    };
+    let big: Vec<&DesignedPiece> =
+        d.pieces.iter().filter(|p| p.layer != "base" && p.kind == PieceKind::Solid && room(p) >= 4.0).collect();
+    let coded = big.iter().filter(|p| p.label_mm.is_some()).count();
+    let missing: Vec<&str> = big.iter().filter(|p| p.label_mm.is_none()).map(|p| p.code.as_str()).collect();
+    eprintln!("codes on {coded} of {} layer pieces holding an 8 mm circle; without: {missing:?}", big.len());
+    assert!(coded * 10 >= big.len() * 9, "codes on {coded} of {}: {missing:?}", big.len());
 }
 
 /// `check`'s estimate, made before anything is cut, is within 30 % of what

@@ -2,57 +2,15 @@
 //! their bed walls and from their neighbours, base pieces only along the cuts
 //! between them, never along the region's outer boundary.
 
-use geo::algorithm::buffer::{BufferStyle, LineCap, LineJoin};
-use geo::{Area, BooleanOps, Buffer};
+use geo::{BooleanOps, Buffer};
 use geo_types::{LineString, MultiLineString, MultiPolygon, Polygon};
 
-use landscaper_geom::{Seg, SegGrid};
-
-/// Polygons smaller than this (mm²) left by an offset are dropped as slivers.
-pub const SLIVER_MM2: f64 = 0.01;
+use landscaper_geom::{clearance_style, Seg, SegGrid};
+pub use landscaper_geom::{drop_slivers, grow, shrink, SLIVER_MM2};
 
 /// A piece edge counts as on the region boundary if both its ends and its
 /// midpoint are this close (mm) to it.
 const ON_BOUNDARY_MM: f64 = 1e-4;
-
-/// The polygons of `mp` of at least [`SLIVER_MM2`], and how many were dropped.
-pub fn drop_slivers(mp: MultiPolygon<f64>) -> (MultiPolygon<f64>, usize) {
-    let before = mp.0.len();
-    let kept: Vec<Polygon<f64>> = mp.0.into_iter().filter(|p| p.unsigned_area() >= SLIVER_MM2).collect();
-    let dropped = before - kept.len();
-    (MultiPolygon(kept), dropped)
-}
-
-/// The angle (radians) each segment of a round join or cap spans.
-const ARC_STEP: f64 = 0.05;
-
-/// The buffer style for a clearance of `d` mm: round joins and caps whose
-/// polygons circumscribe the true circles (their chords touch them), so the
-/// clearance is at least `d` everywhere and at most `d / cos(0.025)`, i.e.
-/// 0.13 µm more at 0.4 mm.
-fn clearance_style(d: f64) -> BufferStyle<f64> {
-    let r = d.abs() / (ARC_STEP / 2.0).cos();
-    BufferStyle::new(r.copysign(d)).line_join(LineJoin::Round(ARC_STEP)).line_cap(LineCap::Round(ARC_STEP))
-}
-
-/// Shrinks `mp` by `d` mm (a negative buffer: holes grow, round joins at
-/// reflex corners): every point left is at least `d` from the boundary, and
-/// every point of the new boundary at most 0.04 % more.
-pub fn shrink(mp: &MultiPolygon<f64>, d: f64) -> MultiPolygon<f64> {
-    if d <= 0.0 {
-        return mp.clone();
-    }
-    mp.buffer_with_style(clearance_style(-d))
-}
-
-/// Grows `mp` by `d` mm (round joins that circumscribe the true circle):
-/// every point within `d` of `mp` is in the result.
-pub fn grow(mp: &MultiPolygon<f64>, d: f64) -> MultiPolygon<f64> {
-    if d <= 0.0 || mp.0.is_empty() {
-        return mp.clone();
-    }
-    mp.buffer_with_style(clearance_style(d))
-}
 
 /// The footprint of a layer piece with total clearance `clearance`: the
 /// piece shrunk by half of it all round, from its layer's outline, from its

@@ -27,6 +27,10 @@ const LAYER_MM: f64 = 0.2;
 /// within the clearance's tolerance (+20 µm).
 const PINCH_SHRINK_MM: [f64; 3] = [0.002, 0.01, 0.02];
 
+/// A part a pinch parts off an island smaller than this many squares of the
+/// layer's minimum width is a crumb (left out and counted).
+const PARTED_CRUMB_WIDTHS: f64 = 4.0;
+
 /// What every piece of one build shares.
 pub(crate) struct Ctx<'a> {
     /// The terrain.
@@ -80,6 +84,8 @@ struct Extruded {
     shrunk_mm: f64,
     /// Why islands were left out.
     left_out: Vec<String>,
+    /// Small parts a pinch parted off an island, left out as crumbs.
+    crumbs: usize,
     /// Whether the code was cut.
     cut_label: bool,
 }
@@ -99,6 +105,7 @@ fn extrude_islands(
         islands: Vec::with_capacity(footprint.0.len()),
         shrunk_mm: 0.0,
         left_out: Vec::new(),
+        crumbs: 0,
         cut_label: false,
     };
     let one = |poly: &Polygon<f64>, want: Option<(&MultiPolygon<f64>, f64)>| {
@@ -121,9 +128,23 @@ fn extrude_islands(
             }
             Err(DesignError::BadFootprint(why)) => {
                 let mut left = vec![poly.clone()];
+                let first = out.islands.len();
                 for d in PINCH_SHRINK_MM {
                     let mut still = Vec::new();
-                    for part in shrink(&MultiPolygon(left), d).0 {
+                    let mut parts = shrink(&MultiPolygon(left), d).0;
+                    parts.sort_by(|a, b| b.unsigned_area().total_cmp(&a.unsigned_area()));
+                    if parts.len() > 1 {
+                        let a: Vec<String> = parts.iter().map(|q| format!("{:.3}", q.unsigned_area())).collect();
+                        tracing::debug!(piece = %piece.code, parts = %a.join(" "), "a pinch parts the island");
+                    }
+                    for part in parts {
+                        // A pinch parted off this part: a second body, dropped as a crumb if it is one.
+                        if out.islands.len() > first
+                            && part.unsigned_area() < PARTED_CRUMB_WIDTHS * style.min_width_mm.powi(2)
+                        {
+                            out.crumbs += 1;
+                            continue;
+                        }
                         match one(&part, None) {
                             Ok((s, _)) => {
                                 append(&mut out.solid, s);
@@ -198,7 +219,7 @@ pub(crate) fn build(ctx: &Ctx, piece: &Piece, footprint: &MultiPolygon<f64>) -> 
         }
     }
     let not_engraved = label_note.map(|n| SkippedPiece { code: d.code.clone(), reason: n }).into_iter().collect();
-    Ok(Built { pieces: vec![(d, problem)], not_engraved, not_shelled })
+    Ok(Built { pieces: vec![(d, problem)], not_engraved, not_shelled, crumbs: ex.crumbs })
 }
 
 /// The solid base piece `d` as a shell on its pillars, with the notes on
@@ -234,7 +255,7 @@ fn shell_of(ctx: &Ctx, d: &DesignedPiece, too_tall: bool) -> Result<Built, (bool
             reason: "no room for the code between the pillar sockets under the shell".into(),
         });
     }
-    Ok(Built { pieces: pieces.into_iter().map(|d| (d, None)).collect(), not_engraved, not_shelled: None })
+    Ok(Built { pieces: pieces.into_iter().map(|d| (d, None)).collect(), not_engraved, not_shelled: None, crumbs: 0 })
 }
 
 /// `s` (a pillar) turned about the y axis to lie on its +x face: (x, y, z)
@@ -265,6 +286,8 @@ pub(crate) struct Built {
     pub not_engraved: Vec<SkippedPiece>,
     /// Why it was to be a shell but is not.
     pub not_shelled: Option<String>,
+    /// Small parts a pinch parted off, left out as crumbs.
+    pub crumbs: usize,
 }
 
 /// Welds what a print file cannot tell apart (it stores single precision),
@@ -277,6 +300,9 @@ fn finish(solid: Solid) -> (Solid, crate::MeshReport, Option<String>) {
     }
     let r = crate::kernel::check::check(&solid);
     let closed = r.boundary_edges + r.non_manifold_edges + r.inconsistent_edges + r.degenerate_triangles == 0;
+    if closed && r.bodies > 1 {
+        return (solid, r.clone(), Some(format!("{} separate bodies", r.bodies)));
+    }
     let problem = (!closed).then(|| {
         for (a, b, n) in crate::kernel::check::bad_edges(&solid).into_iter().take(8) {
             tracing::debug!(

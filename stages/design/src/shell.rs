@@ -258,7 +258,9 @@ fn shell_with_code(
             room.interiors_push(square(c, half + MARGIN_MM / 2.0).exterior().clone());
         }
         let grow = lp.stroke_mm.min(lp.margin_mm / 2.0);
-        place(code, &room, lp).ok().map(|l| (plate(&l.letters, grow), l, lp.depth_mm))
+        // (The full margin only: the plate needs it.)
+        let lp = LabelParams { min_margin_mm: lp.margin_mm, ..lp.clone() };
+        place(code, &room, &lp).ok().map(|l| (plate(&l.letters, grow), l, lp.depth_mm))
     });
     let socket = job.side_mm / 2.0 + job.fit_offset_mm / 2.0;
     let mut bosses: Vec<Boss> = centres

@@ -16,7 +16,7 @@ use crate::types::{DesignParams, DesignSummary, Designed, DesignedPiece, LayerSt
 use crate::DesignError;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 13;
+pub const VERSION: u32 = 14;
 
 /// The style of every segment layer, checked.
 fn styles<'a>(seg: &SegmentOutput, p: &'a DesignParams) -> Result<Vec<&'a LayerStyle>, DesignError> {
@@ -79,6 +79,10 @@ fn foot(piece: &Piece, t: &Terrain, style: &LayerStyle, p: &DesignParams) -> Foo
             let a = q.unsigned_area();
             a >= min_area && a * style.thickness_mm >= p.min_volume_mm3
         });
+        if keep.len() > 1 {
+            let areas: Vec<String> = keep.iter().map(|q| format!("{:.3}", q.unsigned_area())).collect();
+            tracing::debug!(piece = %piece.code, islands = %areas.join(" "), "the offset leaves several islands");
+        }
         if keep.is_empty() {
             f.gone.push(poly.clone());
             f.crumbs += 1;
@@ -161,10 +165,10 @@ pub fn design(
         let b = b?;
         summary.slivers_dropped += f.slivers;
         let gone: f64 = f.gone.iter().map(|g| g.unsigned_area()).sum();
-        if f.crumbs > 0 || gone > 0.0 {
+        if f.crumbs + b.crumbs > 0 || gone > 0.0 {
             let c = summary.crumbs_per_layer.entry(layer_names[piece.layer].clone()).or_default();
             // (A piece left out whole is counted as a piece, not by its islands.)
-            c.0 += if b.pieces.is_empty() { 0 } else { f.crumbs };
+            c.0 += if b.pieces.is_empty() { 0 } else { f.crumbs + b.crumbs };
             c.1 += gone;
         }
         if b.pieces.is_empty() {

@@ -437,7 +437,11 @@ fn codes_are_engraved_into_the_bottoms_and_take_their_volume() {
         engraved += 1;
         // The pocket: its letters' area times the depth (at most 0.6 mm for the base, less for thin layers).
         let taken = b.volume_mm3 - a.volume_mm3;
-        assert!(taken > 0.0 && taken <= depth * h * landscaper_geom::text_width(&a.code, h), "{}: {taken}", a.code);
+        assert!(
+            taken > 0.0 && taken <= depth * h * landscaper_geom::text_width(&a.code, h, 0.8),
+            "{}: {taken}",
+            a.code
+        );
         // The lowest points are still the bottom (z = 0 for the base): the code is cut in, not added.
         assert_eq!(a.size_mm[2], b.size_mm[2], "{}", a.code);
     }
@@ -453,25 +457,30 @@ fn codes_are_engraved_into_the_bottoms_and_take_their_volume() {
 fn crumbs_are_left_out_with_their_beds() {
     let (t, tri, seg) = common::world::crumb_world();
     let d = design(&t, &tri, &seg, &params(0.4), &NoProgress).unwrap();
-    // The lake and the crumb are one piece of the segment stage (small parts
-    // of one cell are grouped): the crumb is an island of it, dropped.
-    let water: Vec<_> = seg.segmented.pieces.iter().filter(|p| seg.layers[p.layer].name == "water").collect();
-    assert_eq!(water.len(), 1);
-    assert_eq!(water[0].area.0.len(), 2);
+    // The lake and the crumb are pieces of their own (every piece is one
+    // body): the crumb is left out whole, and says why.
+    let mut water: Vec<_> = seg.segmented.pieces.iter().filter(|p| seg.layers[p.layer].name == "water").collect();
+    assert_eq!(water.len(), 2);
+    assert!(water.iter().all(|p| p.area.0.len() == 1));
+    water.sort_by(|a, b| b.area_mm2.total_cmp(&a.area_mm2));
     let lake = d.pieces.iter().find(|p| p.code == water[0].code).unwrap();
     assert_eq!(lake.footprint.0.len(), 1, "only the lake is printed");
+    let why = d.summary.skipped.iter().find(|s| s.code == water[1].code).expect("the crumb piece is listed");
+    assert!(why.reason.contains("crumb"), "{}", why.reason);
     let (n, mm2) = d.summary.crumbs_per_layer["water"];
+    assert_eq!(n, 0, "a piece left out whole is counted as a piece");
+    assert!((mm2 - 1.21).abs() < 1e-6, "{mm2}");
+    // As an island of the lake's piece it is dropped from it.
+    let (t2, tri2, mut seg2) = common::world::crumb_world();
+    let crumb = seg2.segmented.pieces.iter().position(|p| p.code == water[1].code).unwrap();
+    let island = seg2.segmented.pieces.remove(crumb).area.0.remove(0);
+    seg2.segmented.pieces.iter_mut().find(|p| p.code == water[0].code).unwrap().area.0.push(island);
+    let d2 = design(&t2, &tri2, &seg2, &params(0.4), &NoProgress).unwrap();
+    let lake2 = d2.pieces.iter().find(|p| p.code == water[0].code).unwrap();
+    assert_eq!(lake2.footprint.0.len(), 1, "only the lake is printed");
+    let (n, mm2) = d2.summary.crumbs_per_layer["water"];
     assert_eq!(n, 1);
     assert!((mm2 - 1.21).abs() < 1e-6, "{mm2}");
-    // Alone in its own piece it is left out whole, and says why.
-    let (t2, tri2, mut seg2) = common::world::crumb_world();
-    for p in seg2.segmented.pieces.iter_mut().filter(|p| p.area.0.len() == 2) {
-        p.area.0.retain(|q| q.unsigned_area() < 2.0);
-    }
-    let d2 = design(&t2, &tri2, &seg2, &params(0.4), &NoProgress).unwrap();
-    let why = d2.summary.skipped.iter().find(|s| s.code == water[0].code).expect("the crumb piece is listed");
-    assert!(why.reason.contains("crumb"), "{}", why.reason);
-    assert_eq!(d2.summary.crumbs_per_layer["water"].0, 0);
     // No bed under it: the base is the terrain there (and round it).
     use landscaper_design::Surface;
     let tin = landscaper_design::TinSurface::new(&tri.mesh);

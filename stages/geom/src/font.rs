@@ -133,17 +133,33 @@ fn stroke_points(stroke: &str) -> impl Iterator<Item = (f64, f64)> + '_ {
     (0..digits.len() / 2).map(move |i| (f64::from(digits[2 * i]), f64::from(digits[2 * i + 1])))
 }
 
-/// The width (mm) of `text` written `height_mm` tall: from the left edge of
-/// the first glyph's cell to the right edge of the last one's, stroke centres
-/// only (the outline reaches half a stroke further on either side). Cells are
-/// 2/3 of the height wide and characters advance by the height, so `n`
-/// characters are `(n - 1 + 2/3) × height` wide; an empty text is 0 wide.
-pub fn text_width(text: &str, height_mm: f64) -> f64 {
+/// The advance (mm) from one character to the next, written `height_mm`
+/// tall with strokes `stroke_mm` wide (0 for a pen's centre lines): the
+/// height, or more where the strokes are so wide that the land between
+/// neighbouring glyphs would be narrower than a stroke (it is
+/// `advance − 2/3 height − stroke`).
+///
+/// ```
+/// assert_eq!(landscaper_geom::text_advance(3.0, 0.5), 3.0);
+/// assert!((landscaper_geom::text_advance(2.0, 0.45) - (4.0 / 3.0 + 0.9)).abs() < 1e-12);
+/// ```
+pub fn text_advance(height_mm: f64, stroke_mm: f64) -> f64 {
+    let stroke = stroke_mm.clamp(0.0, MAX_STROKE_RATIO * height_mm);
+    height_mm.max(CELL_STEPS * height_mm / STEPS + 2.0 * stroke)
+}
+
+/// The width (mm) of `text` written `height_mm` tall with strokes
+/// `stroke_mm` wide: from the left edge of the first glyph's cell to the
+/// right edge of the last one's, stroke centres only (the outline reaches
+/// half a stroke further on either side). Cells are 2/3 of the height wide
+/// and characters advance by [`text_advance`], so `n` characters are
+/// `(n - 1) × advance + 2/3 × height` wide; an empty text is 0 wide.
+pub fn text_width(text: &str, height_mm: f64, stroke_mm: f64) -> f64 {
     let n = text.chars().count();
     if n == 0 || !height_mm.is_finite() || height_mm <= 0.0 {
         return 0.0;
     }
-    ((n - 1) as f64 * ADVANCE_STEPS + CELL_STEPS) * height_mm / STEPS
+    (n - 1) as f64 * text_advance(height_mm, stroke_mm) + CELL_STEPS * height_mm / STEPS
 }
 
 /// The stroke centre lines of `text` written `height_mm` tall, as
@@ -179,8 +195,8 @@ pub fn text_strokes(text: &str, height_mm: f64) -> Vec<Vec<[f64; 2]>> {
 ///
 /// The result is a valid multipolygon whose polygons never touch: each glyph
 /// is the union of its buffered strokes (rings under 1e-6 mm² dropped), and
-/// glyphs of different characters are apart by `height / 3 - stroke`. To keep
-/// them apart, `stroke_mm` is clamped to `0.3 × height_mm`. Whitespace leaves a
+/// glyphs of different characters are at least a stroke apart (characters
+/// advance by [`text_advance`]); `stroke_mm` is clamped to `0.3 × height_mm`. Whitespace leaves a
 /// gap, characters without a glyph get a small box. Empty if the height or
 /// stroke is not positive and finite. Deterministic.
 pub fn text_outline(text: &str, height_mm: f64, stroke_mm: f64) -> MultiPolygon<f64> {
@@ -188,11 +204,12 @@ pub fn text_outline(text: &str, height_mm: f64, stroke_mm: f64) -> MultiPolygon<
         return MultiPolygon::new(Vec::new());
     }
     let step = height_mm / STEPS;
+    let advance = text_advance(height_mm, stroke_mm);
     let radius = stroke_mm.min(MAX_STROKE_RATIO * height_mm) / 2.0;
     let style = BufferStyle::new(radius).line_cap(LineCap::Round(ARC_STEP)).line_join(LineJoin::Round(ARC_STEP));
     let mut polygons = Vec::new();
     for (i, c) in text.chars().enumerate() {
-        let x0 = i as f64 * ADVANCE_STEPS * step;
+        let x0 = i as f64 * advance;
         let mut glyph = MultiPolygon::new(Vec::new());
         for stroke in strokes(c).split_whitespace() {
             let line: LineString<f64> =
@@ -259,7 +276,7 @@ mod tests {
                 assert_eq!(o.0.len(), pieces, "{c} at {h}/{s}");
                 let b = bbox(&o);
                 let eps = 1e-6;
-                assert!(b.min().x >= -s / 2.0 - eps && b.max().x <= text_width("x", h) + s / 2.0 + eps, "{c}");
+                assert!(b.min().x >= -s / 2.0 - eps && b.max().x <= text_width("x", h, s) + s / 2.0 + eps, "{c}");
                 assert!(b.min().y >= -s / 2.0 - eps && b.max().y <= h + s / 2.0 + eps, "{c} {h}/{s} {b:?}");
             }
         }
@@ -287,10 +304,21 @@ mod tests {
         let b = bbox(&o);
         let tol = 1e-3;
         assert!((b.min().x + s / 2.0).abs() < tol, "{b:?}");
-        assert!((b.max().x - text_width("B-C1R2", h) - s / 2.0).abs() < tol, "{b:?}");
+        assert!((b.max().x - text_width("B-C1R2", h, s) - s / 2.0).abs() < tol, "{b:?}");
         assert!((b.min().y + s / 2.0).abs() < tol, "{b:?}");
         assert!((b.max().y - h - s / 2.0).abs() < tol, "{b:?}");
-        assert!((text_width("B-C1R2", h) - (5.0 + 2.0 / 3.0) * h).abs() < 1e-12);
+        assert!((text_width("B-C1R2", h, s) - (5.0 + 2.0 / 3.0) * h).abs() < 1e-12);
+    }
+
+    #[test]
+    fn small_letters_with_wide_strokes_keep_a_stroke_of_land_between_glyphs() {
+        // 2 mm letters, 0.45 mm strokes: the advance grows from 2 to 2.23 mm.
+        let (h, s) = (2.0, 0.45);
+        let o = text_outline("H1", h, s);
+        let b: Vec<Rect<f64>> = o.0.iter().map(|p| p.bounding_rect().unwrap()).collect();
+        let gap = b[1].min().x - b[0].max().x;
+        assert!(gap >= s - 1e-3, "land {gap}");
+        assert!((text_width("H1", h, s) - (text_advance(h, s) + 2.0 * h / 3.0)).abs() < 1e-12);
     }
 
     #[test]
@@ -360,10 +388,10 @@ mod tests {
 
     #[test]
     fn edge_cases() {
-        assert_eq!(text_width("", 4.0), 0.0);
+        assert_eq!(text_width("", 4.0, 0.6), 0.0);
         assert!(text_outline("", 4.0, 0.6).0.is_empty());
         assert!(text_outline("   ", 4.0, 0.6).0.is_empty());
-        assert!((text_width("   ", 4.0) - (2.0 + 2.0 / 3.0) * 4.0).abs() < 1e-12);
+        assert!((text_width("   ", 4.0, 0.6) - (2.0 + 2.0 / 3.0) * 4.0).abs() < 1e-12);
         assert!(text_outline("A", 0.0, 0.6).0.is_empty());
         assert!(text_outline("A", 4.0, f64::NAN).0.is_empty());
         // A space is a gap; an unknown character is a box with a hole.

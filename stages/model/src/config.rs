@@ -205,22 +205,39 @@ impl Default for Triangulation {
     }
 }
 
+/// Where segmentation places its grids.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum GridMode {
+    /// A local grid per feature (paper section 5.1).
+    #[default]
+    Feature,
+    /// One grid per layer.
+    Layer,
+}
+
 /// Segmentation search parameters (paper section 5.1.2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Segmentation {
-    /// Number of rotations searched in [0, π/4] (1 to 90; with the
-    /// translations at most 50,000 configurations).
-    #[serde(default = "d_ten")]
+    /// Number of rotations searched in [0°, 90°): one every 90°/rotations
+    /// (1 to 90; with the translations at most 50,000 configurations per
+    /// grid). The default 18 is every 5°, 30° and 60° included.
+    #[serde(default = "d_rotations")]
     #[schemars(range(min = 1, max = 90))]
     pub rotations: u32,
     /// Number of translations searched along each grid axis in [0, 1) (1 to 50).
     #[serde(default = "d_ten")]
     #[schemars(range(min = 1, max = 50))]
     pub translations: u32,
-    /// Smallest piece area in mm² (unless the feature itself is smaller).
-    #[serde(default = "d_min_piece")]
-    pub min_piece_area_mm2: f64,
+    /// `"feature"`: a local grid per feature (a connected part of a
+    /// layer), as the paper; `"layer"`: one grid per layer.
+    #[serde(default)]
+    pub grid: GridMode,
+    /// Also segment in the other grid mode and give its cost and pieces in
+    /// report.json (`segment.layers[].other`); about doubles the search.
+    #[serde(default)]
+    pub compare: bool,
     /// Parts of a layer smaller than this (mm²) cannot be printed and are dropped with a warning.
     #[serde(default = "d_min_printable")]
     pub min_printable_area_mm2: f64,
@@ -234,9 +251,10 @@ pub struct Segmentation {
 impl Default for Segmentation {
     fn default() -> Self {
         Segmentation {
-            rotations: 10,
+            rotations: d_rotations(),
             translations: 10,
-            min_piece_area_mm2: d_min_piece(),
+            grid: GridMode::Feature,
+            compare: false,
             min_printable_area_mm2: d_min_printable(),
             min_printable_volume_mm3: d_min_volume(),
         }
@@ -253,10 +271,15 @@ pub struct Labels {
     /// Depth of the engraving in mm.
     #[serde(default = "d_label_depth")]
     pub depth_mm: f64,
-    /// Stroke width of the letters in mm.
+    /// Stroke width of the letters in mm, at the largest (letters under
+    /// 3.6 mm get thinner strokes, 0.225 × their height).
     #[serde(default = "d_label_stroke")]
     pub stroke_mm: f64,
-    /// Smallest letter height in mm; pieces without room for it get no code.
+    /// The thinnest stroke in mm (about a nozzle's width).
+    #[serde(default = "d_label_min_stroke")]
+    pub min_stroke_mm: f64,
+    /// Smallest letter height in mm; pieces without room for it get no code
+    /// (and are listed in the guide).
     #[serde(default = "d_label_min")]
     pub min_height_mm: f64,
     /// Largest letter height in mm.
@@ -265,6 +288,10 @@ pub struct Labels {
     /// Clearance between the letters and the piece's edge in mm.
     #[serde(default = "d_label_margin")]
     pub margin_mm: f64,
+    /// The smallest clearance between the letters and the edge in mm, for
+    /// pieces too small for `margin_mm`.
+    #[serde(default = "d_label_min_margin")]
+    pub min_margin_mm: f64,
 }
 
 fn d_true() -> bool {
@@ -277,7 +304,13 @@ fn d_label_stroke() -> f64 {
     0.8
 }
 fn d_label_min() -> f64 {
-    3.0
+    2.0
+}
+fn d_label_min_stroke() -> f64 {
+    0.45
+}
+fn d_label_min_margin() -> f64 {
+    0.45
 }
 fn d_label_max() -> f64 {
     8.0
@@ -292,9 +325,11 @@ impl Default for Labels {
             engrave: true,
             depth_mm: d_label_depth(),
             stroke_mm: d_label_stroke(),
+            min_stroke_mm: d_label_min_stroke(),
             min_height_mm: d_label_min(),
             max_height_mm: d_label_max(),
             margin_mm: d_label_margin(),
+            min_margin_mm: d_label_min_margin(),
         }
     }
 }
@@ -465,8 +500,8 @@ fn d_min_overlap() -> f64 {
 fn d_ten() -> u32 {
     10
 }
-fn d_min_piece() -> f64 {
-    25.0
+fn d_rotations() -> u32 {
+    18
 }
 fn d_min_printable() -> f64 {
     1.0
@@ -627,6 +662,7 @@ impl Config {
             ("triangulation.max_error_mm", self.triangulation.max_error_mm),
             ("labels.depth_mm", self.labels.depth_mm),
             ("labels.stroke_mm", self.labels.stroke_mm),
+            ("labels.min_stroke_mm", self.labels.min_stroke_mm),
             ("labels.min_height_mm", self.labels.min_height_mm),
             ("labels.max_height_mm", self.labels.max_height_mm),
             ("pack.rotation_step_deg", self.pack.rotation_step_deg),
@@ -657,10 +693,10 @@ impl Config {
             ("fit_offset_mm", self.fit_offset_mm),
             ("min_overlap_mm2", self.min_overlap_mm2),
             ("printer.margin_mm", self.printer.margin_mm),
-            ("segmentation.min_piece_area_mm2", self.segmentation.min_piece_area_mm2),
             ("segmentation.min_printable_area_mm2", self.segmentation.min_printable_area_mm2),
             ("segmentation.min_printable_volume_mm3", self.segmentation.min_printable_volume_mm3),
             ("labels.margin_mm", self.labels.margin_mm),
+            ("labels.min_margin_mm", self.labels.min_margin_mm),
             ("pack.spacing_mm", self.pack.spacing_mm),
             ("pillars.min_height_mm", self.pillars.min_height_mm),
         ];

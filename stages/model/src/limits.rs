@@ -3,13 +3,13 @@
 //! build would run out of memory or time is a config error (exit 2) naming
 //! the field, the limit and what to change.
 
-/// Most rotations searched per layer (one per half degree of [0, π/4]).
+/// Most rotations searched per grid (one per degree of [0°, 90°)).
 pub(crate) const MAX_ROTATIONS: u32 = 90;
 
 /// Most translations searched along each grid axis.
 pub(crate) const MAX_TRANSLATIONS: u32 = 50;
 
-/// Most grid configurations (rotations × translations²) searched per layer:
+/// Most grid configurations (rotations × translations²) searched per grid:
 /// each costs one pass over the layer's rings (the default is 1,000).
 pub(crate) const MAX_CONFIGURATIONS: u64 = 50_000;
 
@@ -48,7 +48,7 @@ pub(crate) fn check(w: &Work) -> Result<(), (&'static str, String)> {
     if s.rotations > MAX_ROTATIONS {
         return Err((
             "segmentation.rotations",
-            format!("{} is more than {MAX_ROTATIONS} (one per half degree); the paper uses 10", s.rotations),
+            format!("{} is more than {MAX_ROTATIONS} (one per degree); the default is 18 (every 5°)", s.rotations),
         ));
     }
     if s.translations > MAX_TRANSLATIONS {
@@ -62,7 +62,7 @@ pub(crate) fn check(w: &Work) -> Result<(), (&'static str, String)> {
         return Err((
             "segmentation",
             format!(
-                "{} rotations × {}² translations = {configurations} grid configurations per layer, more than \
+                "{} rotations × {}² translations = {configurations} grid configurations per grid, more than \
                  {MAX_CONFIGURATIONS}; lower rotations or translations",
                 s.rotations, s.translations
             ),

@@ -19,7 +19,7 @@ pub(crate) fn layout(s: &str, size: f64, x: f64, y: f64) -> (String, f64) {
             let _ = write!(d, "{}{:.2} {:.2}", if i == 0 { "M" } else { "L" }, x + p[0], y - p[1]);
         }
     }
-    (d, landscaper_geom::text_width(s, height))
+    (d, landscaper_geom::text_width(s, height, 0.0))
 }
 
 /// The text as drawn: a piece code as it is engraved, anything else in

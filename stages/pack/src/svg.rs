@@ -402,7 +402,8 @@ impl Steps<'_> {
             let y = ly + (k as f64 + 1.5) * 6.0 * unit;
             let _ = writeln!(
                 o,
-                r#"<rect x="{}" y="{}" width="{}" height="{}" fill="{}" stroke="{}" stroke-width="{}"/>"#,
+                // (drawn as the pieces are, so the legend shows their colour)
+                r#"<rect x="{}" y="{}" width="{}" height="{}" fill="{}" fill-opacity="0.55" stroke="{}" stroke-width="{}"/>"#,
                 n(gap),
                 n(y),
                 n(4.0 * unit),

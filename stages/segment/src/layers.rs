@@ -21,17 +21,19 @@ pub struct SegmentOutput {
     pub segmented: Segmented,
 }
 
-/// Short unique layer codes: the first letter of the name, or more letters
-/// where that is taken (`base` → `B`, `buildings` → `BU`).
+/// Short unique layer codes of capital letters only (piece codes append the
+/// feature number): the first letter of the name, or more letters where
+/// that is taken (`base` → `B`, `buildings` → `BU`), then a letter more.
 fn layer_codes(names: &[&str]) -> Vec<String> {
     let mut taken = BTreeSet::new();
     names
         .iter()
         .map(|n| {
-            let up: String = n.chars().filter(|c| c.is_ascii_alphanumeric()).collect::<String>().to_ascii_uppercase();
+            let up: String = n.chars().filter(|c| c.is_ascii_alphabetic()).collect::<String>().to_ascii_uppercase();
+            let up = if up.is_empty() { "L".to_string() } else { up };
             let code = (1..=up.len())
                 .map(|k| up[..k].to_string())
-                .chain((2..).map(|i| format!("{up}{i}")))
+                .chain((0..).map(|i| format!("{up}{}", crate::code::letters(i).to_ascii_uppercase())))
                 .find(|c| !c.is_empty() && !taken.contains(c))
                 .expect("an unused code exists");
             taken.insert(code.clone());
@@ -68,8 +70,9 @@ pub(crate) fn layers(t: &Terrain, tri: &Triangulated, m: &Marked) -> Vec<Layer> 
 /// minimum width once it has given up half its clearance (a wedge where a
 /// grid line crosses a road at a shallow angle, a neck or a taper the
 /// layer's test at the full outline width kept as a corner), and the
-/// same from its layer's area, so no bed is cut there.
-/// Pieces left with nothing are dropped. Returns what went, per layer.
+/// same from its layer's area, so no bed is cut there, and the parts it
+/// leaves smaller than `min_printable_area_mm2`. Pieces left with nothing
+/// are dropped. Returns what went, per layer.
 fn thin_cuts(
     layers: &mut [crate::Layer],
     segmented: &mut crate::Segmented,
@@ -90,9 +93,14 @@ fn thin_cuts(
         if t.0.is_empty() {
             continue;
         }
+        // What is left in parts smaller than printable goes too.
+        let (keep, crumbs): (Vec<Polygon<f64>>, Vec<Polygon<f64>>) =
+            piece.area.difference(&t).0.into_iter().partition(|q| q.unsigned_area() >= p.min_printable_area_mm2);
+        let mut t = t;
+        t.0.extend(crumbs);
         out[piece.layer].parts += t.0.len();
         out[piece.layer].area_mm2 += t.unsigned_area();
-        piece.area = piece.area.difference(&t);
+        piece.area = MultiPolygon(keep);
         piece.area_mm2 = piece.area.unsigned_area();
         per_layer[piece.layer].extend(t.0);
     }
@@ -126,7 +134,17 @@ pub fn run(
     // overlaps between features leave too thin.)
     let losses = eliminate(&mut layers, &rules, p.min_printable_area_mm2.max(0.0));
     let mut segmented = segment(&layers, p, progress)?;
-    let cut = thin_cuts(&mut layers, &mut segmented, p);
+    let mut cut = thin_cuts(&mut layers, &mut segmented, p);
+    for (c, n) in cut.iter_mut().zip(crate::necks::split_at_necks(&mut layers, &mut segmented, p)) {
+        c.parts += n.parts;
+        c.area_mm2 += n.area_mm2;
+    }
+    // What the thin cuts and the necks took can leave a piece in parts: each a piece.
+    let (area, _) = crate::printable(p)?;
+    segmented.pieces = crate::code::split_bodies(std::mem::take(&mut segmented.pieces), area, p.margin_mm)?;
+    let features: Vec<usize> = segmented.layers.iter().map(|l| l.features).collect();
+    crate::code::assign(&mut segmented.pieces, &layers, &features);
+    crate::recount(&mut segmented);
     for (((s, lost), l), c) in segmented.layers.iter_mut().zip(losses).zip(&layers).zip(cut) {
         let t = Thinned { parts: lost.thin.parts + c.parts, area_mm2: lost.thin.area_mm2 + c.area_mm2 };
         let small = lost.small.parts;
@@ -163,6 +181,7 @@ mod tests {
     #[test]
     fn codes_are_short_and_unique() {
         let names = ["base", "water", "buildings", "waterways", "b", "roads", "residential", "railways"];
-        assert_eq!(layer_codes(&names), vec!["B", "W", "BU", "WA", "B2", "R", "RE", "RA"]);
+        assert_eq!(layer_codes(&names), vec!["B", "W", "BU", "WA", "BA", "R", "RE", "RA"]);
+        assert_eq!(layer_codes(&["a1", "a", "2"]), vec!["A", "AA", "L"]);
     }
 }

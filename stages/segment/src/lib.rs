@@ -1,36 +1,49 @@
-//! The segment stage (paper section 5): every layer is cut on its own local
-//! square grid into pieces that fit the printer's bed, the grid's rotation
-//! and translation chosen by an exhaustive search for the lowest cost
-//! `Σ 1/a_i`, then neighbouring pieces are merged while they still fit.
+//! The segment stage (paper section 5): every feature of a layer is cut on
+//! its own local square grid into pieces that fit the printer's bed, the
+//! grid's rotation and translation chosen by an exhaustive search for the
+//! lowest cost `Σ 1/a_i`, then neighbouring pieces are merged while they
+//! still fit.
 //!
+//! * `unit.rs` — the features of a layer and one feature's grid, cut and pieces,
 //! * `search.rs` — the configurations and the parallel search,
 //! * `cost.rs` — the cost of one configuration without cutting,
 //! * `cut.rs` — the exact cut of the chosen configuration, adjacency,
-//! * `merge.rs` — post-processing (section 5.2) and grouping of small pieces,
+//! * `merge.rs` — post-processing (section 5.2) over the connectivity graph,
+//! * `necks.rs` — pieces the fit offset would part, split,
+//! * `code.rs` — one body per piece, and the pieces' codes,
 //! * `fit.rs` — fit tests and placement on the bed,
 //! * `slivers.rs` — thin and small parts of a layer given to a neighbour,
 //! * `svg.rs` — the picture of the cut.
 //!
-//! Choices: cells are the largest square in the bed less margin (rectangle:
-//! its shorter side; circle: diameter/√2). Rotations `k·(π/4)/(d−1)`,
-//! `k = 0..d` (both ends of `[0, π/4]`), translations `(a/m, b/m)`,
-//! `a, b = 0..m`; configuration 0 is the plain grid at the layer's corner.
-//! The cost counts the connected components inside each cell (the physical
-//! parts). A layer whose convex hull fits the bed less margin (rotation
-//! allowed) is not cut. Whole feature polygons below `min_printable_area_mm2`
-//! are dropped and counted.
+//! Choices: a *feature* is a connected part of a layer (features of one
+//! class that touch are one; the separate parts of a multipolygon or of a
+//! road network are separate), each with its own grid
+//! ([`GridMode::Feature`], the paper's local grids); [`GridMode::Layer`]
+//! places one grid per layer instead. Cells are the largest square in the
+//! bed less margin (rectangle: its shorter side; circle: diameter/√2).
+//! Rotations `k·(π/2)/d`, `k = 0..d` (a square grid repeats every π/2; the
+//! default d = 18 is every 5°, 30° and 60° included), translations
+//! `(a/m, b/m)`, `a, b = 0..m`; configuration 0 is the plain grid at the
+//! feature's corner. The cost counts the connected components inside each
+//! cell (the physical parts). A feature whose convex hull fits the bed less
+//! margin (rotation allowed) is not cut. Whole feature polygons below
+//! `min_printable_area_mm2` are dropped and counted. Every piece is one
+//! connected polygon.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod code;
 mod cost;
 mod cut;
 mod fit;
 mod geom;
 mod layers;
 mod merge;
+mod necks;
 mod search;
 mod slivers;
 mod svg;
+mod unit;
 
 pub use fit::Fit;
 pub use layers::{run, SegmentOutput};
@@ -38,16 +51,13 @@ pub use search::{rotations, Grid};
 pub use svg::svg;
 
 use geo_types::MultiPolygon;
-use geom::{from_multi, rings_area, to_multi, Rings};
-use i_overlay::core::fill_rule::FillRule;
-use i_overlay::core::overlay_rule::OverlayRule;
-use i_overlay::float::single::SingleFloatOverlay;
+use geom::{from_multi, multi_area, Rings};
 use landscaper_model::config::Bed;
 use landscaper_model::ProgressSink;
 use serde::{Deserialize, Serialize};
 
 /// Format version of [`Segmented`]; bump when the output changes.
-pub const VERSION: u32 = 6;
+pub const VERSION: u32 = 7;
 
 /// Parameters of the stage.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -56,13 +66,11 @@ pub struct SegParams {
     pub bed: Bed,
     /// Kept free along the bed's edge, mm.
     pub margin_mm: f64,
-    /// Rotations searched in `[0, π/4]` (paper: d = 10).
+    /// Rotations searched in `[0, π/2)`: every `90°/rotations` (default 18,
+    /// every 5°; the paper searched d = 10 in `[0, π/4]`).
     pub rotations: u32,
     /// Translations searched along each grid axis in `[0, 1)` (paper: m = 10).
     pub translations: u32,
-    /// Pieces are merged or grouped until at least this large, unless the
-    /// feature itself is smaller, mm².
-    pub min_piece_area_mm2: f64,
     /// Whole feature polygons smaller than this are dropped (and counted), mm².
     pub min_printable_area_mm2: f64,
     /// Per named layer, its minimum printed width and its clearance (mm):
@@ -76,22 +84,51 @@ pub struct SegParams {
     /// neighbours (buildings).
     #[serde(default)]
     pub keep_outline: std::collections::BTreeSet<String>,
+    /// A local grid per feature (default) or one grid per layer.
+    #[serde(default)]
+    pub grid: GridMode,
+    /// Also segment in the other [`GridMode`] and report its cost and
+    /// pieces in [`LayerSummary::other`] (about doubles the search).
+    #[serde(default)]
+    pub compare: bool,
+}
+
+/// Where the grids are placed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GridMode {
+    /// A local grid per feature (a connected part of a layer), paper §5.1.
+    #[default]
+    Feature,
+    /// One grid per layer, over all its features.
+    Layer,
+}
+
+impl GridMode {
+    /// The other mode.
+    pub fn other(self) -> GridMode {
+        match self {
+            GridMode::Feature => GridMode::Layer,
+            GridMode::Layer => GridMode::Feature,
+        }
+    }
 }
 
 impl Default for SegParams {
     /// The paper's printer (MakerGear M2: 200 × 250 mm bed, 5 mm margin) and
-    /// the config's defaults: 10 rotations × 10 × 10 translations, 25 mm²
-    /// smallest piece, 1 mm² smallest printable part.
+    /// the config's defaults: 18 rotations × 10 × 10 translations, 1 mm²
+    /// smallest printable part, a grid per feature.
     fn default() -> Self {
         SegParams {
             bed: Bed::Rectangle([200.0, 250.0]),
             margin_mm: 5.0,
-            rotations: 10,
+            rotations: 18,
             translations: 10,
-            min_piece_area_mm2: 25.0,
             min_printable_area_mm2: 1.0,
             min_width_mm: Default::default(),
             keep_outline: Default::default(),
+            grid: GridMode::Feature,
+            compare: false,
         }
     }
 }
@@ -108,20 +145,28 @@ pub struct Layer {
     pub area: MultiPolygon<f64>,
 }
 
-/// One printable piece.
+/// One printable piece: one connected polygon.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Piece {
-    /// `<layer code>-C<col>R<row>` of the home cell (the cell of the piece's
-    /// largest part; columns and rows count from 1 at the layer's first cell),
-    /// with a suffix `b`, `c`, … when a cell is home to several pieces.
+    /// `<layer code><feature>-C<col>R<row>` of the home cell (the cell of
+    /// the piece's largest part; columns and rows count from 1 at the
+    /// feature's first cell), with a suffix `b`, `c`, … when a cell is home
+    /// to several pieces. The feature number is left out when the layer has
+    /// one feature, and the cell when the feature was not cut and is one
+    /// piece (`BU17`).
     pub code: String,
     /// Index of the layer in the input.
     pub layer: usize,
-    /// The grid cells `[i, j]` the piece was made of, sorted (grid indices;
-    /// the code's column is `i − first_cell[0] + 1`).
+    /// The feature's number in its layer, from 1, in reading order (top to
+    /// bottom by the feature's centroid, then left to right).
+    pub feature: u32,
+    /// The home cell's column and row, from 1.
+    pub home: [i32; 2],
+    /// Whether the feature was not cut.
+    pub whole: bool,
+    /// The grid cells `[i, j]` the piece was made of, sorted (grid indices).
     pub cells: Vec<[i32; 2]>,
-    /// Footprint in model mm: normally one polygon; several for a group of
-    /// small features of one cell.
+    /// Footprint in model mm: one polygon.
     pub area: MultiPolygon<f64>,
     /// Area in mm².
     pub area_mm2: f64,
@@ -129,15 +174,13 @@ pub struct Piece {
     pub fits: Fit,
 }
 
-/// What happened to one layer.
+/// The grid of one feature that was cut.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct LayerSummary {
-    /// The layer's name.
-    pub name: String,
-    /// Area in cell units (mm² / cell²), after dropping unprintable features.
+pub struct FeatureGrid {
+    /// The feature's number in its layer (see [`Piece::feature`]).
+    pub feature: u32,
+    /// The feature's area in cell units.
     pub area_cells: f64,
-    /// Whether the layer fits the bed as it is and was not cut.
-    pub whole: bool,
     /// The chosen grid rotation, radians.
     pub rotation: f64,
     /// The chosen translation, cell units.
@@ -152,15 +195,57 @@ pub struct LayerSummary {
     pub plain_cost: f64,
     /// `⌈A⌉² / A`.
     pub lower_bound: f64,
+    /// Pieces straight from the cut.
+    pub pieces_before_merge: usize,
+    /// Pieces after merging.
+    pub pieces: usize,
+}
+
+/// The figures of a layer segmented in the other [`GridMode`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct OtherMode {
+    /// The mode.
+    pub grid: GridMode,
+    /// `Σ 1/a_i` before merging.
+    pub cost: f64,
+    /// Pieces after merging.
+    pub pieces: usize,
+    /// Grids placed (features cut).
+    pub grids: usize,
+}
+
+/// What happened to one layer.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct LayerSummary {
+    /// The layer's name.
+    pub name: String,
+    /// Area in cell units (mm² / cell²), after dropping unprintable features.
+    pub area_cells: f64,
+    /// Whether no feature of the layer was cut (each fits the bed as it is).
+    pub whole: bool,
+    /// The grid mode it was segmented in.
+    pub grid: GridMode,
+    /// Its features (connected parts in [`GridMode::Feature`], else 1).
+    pub features: usize,
+    /// The grids of the features that were cut (none: every feature fits
+    /// the bed as it is).
+    pub grids: Vec<FeatureGrid>,
+    /// `Σ 1/a_i` of the chosen configurations (and of the uncut features'
+    /// pieces), before merging.
+    pub cost: f64,
+    /// The cost of the plain grids (r = 0, t = 0).
+    pub plain_cost: f64,
+    /// `Σ ⌈A⌉² / A` over the features.
+    pub lower_bound: f64,
     /// `cost / lower_bound` (1 is optimal).
     pub cost_ratio: f64,
     /// Pieces straight from the cut.
     pub pieces_before_merge: usize,
-    /// Pieces after merging and grouping.
+    /// Pieces after merging (each one body).
     pub pieces: usize,
     /// The smallest final piece, mm².
     pub smallest_piece_mm2: f64,
-    /// Configurations searched (0 for a whole layer).
+    /// Configurations searched (0 when no feature was cut).
     pub configurations: usize,
     /// Feature polygons dropped as smaller than the printable minimum.
     pub dropped_components: usize,
@@ -178,6 +263,10 @@ pub struct LayerSummary {
     /// See `merged_parts`.
     #[serde(default)]
     pub merged_mm2: f64,
+    /// The same layer in the other grid mode, when asked for
+    /// ([`SegParams::compare`]).
+    #[serde(default)]
+    pub other: Option<OtherMode>,
 }
 
 /// The stage's output.
@@ -213,8 +302,8 @@ fn printable(p: &SegParams) -> Result<(fit::Printable, f64), SegError> {
     if p.rotations == 0 || p.translations == 0 {
         return bad("rotations and translations must be at least 1");
     }
-    if !(p.min_piece_area_mm2.is_finite() && p.min_printable_area_mm2.is_finite()) {
-        return bad("minimum areas must be finite");
+    if !p.min_printable_area_mm2.is_finite() {
+        return bad("the minimum printable area must be finite");
     }
     let m2 = 2.0 * p.margin_mm;
     match p.bed {
@@ -241,210 +330,88 @@ pub fn cell_mm(p: &SegParams) -> Result<f64, SegError> {
     printable(p).map(|(_, cell)| cell)
 }
 
-/// Segments every layer. Deterministic: the same input gives identical output.
+/// Segments every layer, each feature on its own grid (or each layer on one,
+/// see [`GridMode`]). Deterministic: the same input gives identical output.
 pub fn segment(layers: &[Layer], p: &SegParams, progress: &dyn ProgressSink) -> Result<Segmented, SegError> {
     let (area, cell) = printable(p)?;
-    let mut prepared: Vec<(Vec<Rings>, usize, bool)> = Vec::new();
-    let mut total = 0u64;
-    for l in layers {
-        let finite = l.area.0.iter().all(|poly| {
-            std::iter::once(poly.exterior())
-                .chain(poly.interiors())
-                .all(|r| r.0.iter().all(|c| c.x.is_finite() && c.y.is_finite()))
-        });
-        if !finite {
-            return Err(SegError::NonFinite(l.name.clone()));
-        }
-        let all = from_multi(&l.area);
-        let n = all.len();
-        let keep: Vec<Rings> = all
-            .into_iter()
-            .filter(|r| rings_area(r) >= p.min_printable_area_mm2.max(0.0) && rings_area(r) > 0.0)
-            .collect();
-        let dropped = n - keep.len();
-        let h = landscaper_geom::convex_hull(keep.iter().flat_map(|r| r[0].iter().copied()));
-        let whole = fit::fits(&h, area);
-        if !whole {
-            total += (search::rotations(p.rotations).len() * (p.translations as usize).pow(2)) as u64;
-        }
-        prepared.push((keep, dropped, whole));
-    }
+    let prepared: Vec<(Vec<Rings>, usize)> = layers.iter().map(|l| unit::prepare(l, p)).collect::<Result<_, _>>()?;
+    let modes = if p.compare { vec![p.grid, p.grid.other()] } else { vec![p.grid] };
+    let units: Vec<Vec<Vec<unit::Unit>>> =
+        modes.iter().map(|&m| prepared.iter().map(|(polys, _)| unit::units(polys, m, area)).collect()).collect();
+    let total: u64 = units.iter().flatten().flatten().map(|u| unit::configurations(u, p)).sum();
     progress.phase("segment", total);
+    let ctx = unit::Ctx { area, cell, p, progress };
+    let mut done: Vec<Vec<Vec<unit::Done>>> = units.iter().map(|u| unit::run_all(u, &ctx)).collect::<Result<_, _>>()?;
+    let other = if done.len() > 1 { done.pop() } else { None };
+    let chosen = done.pop().unwrap_or_default();
+    let features: Vec<usize> = units[0].iter().map(|u| u.len()).collect();
     let mut pieces = Vec::new();
     let mut summaries = Vec::new();
-    for (li, (l, (polys, dropped, whole))) in layers.iter().zip(prepared).enumerate() {
-        let (ps, s) = one_layer(li, l, &polys, whole, dropped, area, cell, p, progress)?;
-        pieces.extend(ps);
+    for (li, (l, d)) in layers.iter().zip(chosen).enumerate() {
+        let mut s = summarise(l, p.grid, &d, prepared[li].1, multi_area(&prepared[li].0) / (cell * cell));
+        s.other = other.as_ref().map(|o| other_mode(p.grid.other(), &o[li]));
+        if prepared[li].1 > 0 {
+            tracing::warn!(layer = %l.name, dropped = prepared[li].1, "dropped features smaller than the printable minimum");
+        }
+        pieces.extend(d.into_iter().flat_map(|d| d.pieces));
         summaries.push(s);
     }
-    Ok(Segmented { pieces, layers: summaries, cell_mm: cell })
-}
-
-/// Cuts (unless `whole`), merges and codes one layer.
-#[allow(clippy::too_many_arguments)]
-fn one_layer(
-    li: usize,
-    l: &Layer,
-    polys: &[Rings],
-    whole: bool,
-    dropped: usize,
-    area: fit::Printable,
-    cell: f64,
-    p: &SegParams,
-    progress: &dyn ProgressSink,
-) -> Result<(Vec<Piece>, LayerSummary), SegError> {
-    let c2 = cell * cell;
-    let total = geom::multi_area(polys);
-    let c = if whole { uncut(polys, cell) } else { cut_layer(polys, cell, p, progress) };
-    let adj = if whole { Vec::new() } else { cut::adjacency(&c.raw, cell) };
-    let groups = merge::merge(&c.raw, &adj, area, p.min_piece_area_mm2);
-    let raw = &c.raw;
-    let first = [raw.iter().map(|r| r.cell[0]).min().unwrap_or(0), raw.iter().map(|r| r.cell[1]).min().unwrap_or(0)];
-    let out = build_pieces(li, l, &c, &groups, first, area, p.margin_mm)?;
-    let summary = summarise(l, whole, dropped, total / c2, &c, first, &out);
-    if dropped > 0 {
-        tracing::warn!(layer = %l.name, dropped, "dropped features smaller than the printable minimum");
-    }
-    Ok((out, summary))
-}
-
-/// A layer cut on its chosen grid.
-struct LayerCut {
-    /// The chosen grid.
-    grid: Grid,
-    /// The pieces of the cut.
-    raw: Vec<cut::RawPiece>,
-    /// `Σ 1/a_i` of the chosen grid, and of the plain one.
-    cost: f64,
-    /// See `cost`.
-    plain: f64,
-    /// Configurations searched.
-    configs: usize,
-}
-
-/// A layer that fits the bed as it is: every polygon one piece, no search.
-fn uncut(polys: &[Rings], cell: f64) -> LayerCut {
-    let c2 = cell * cell;
-    let grid = Grid { rotation: 0.0, translation: [0.0, 0.0], origin: [0.0, 0.0], cell_mm: cell };
-    let raw: Vec<cut::RawPiece> =
-        polys.iter().map(|r| cut::RawPiece { cell: [0, 0], rings: r.clone(), area: rings_area(r) }).collect();
-    let c: f64 = raw.iter().map(|r| c2 / r.area).sum();
-    LayerCut { grid, raw, cost: c, plain: c, configs: 0 }
-}
-
-/// Searches the best grid for a layer and cuts it there.
-fn cut_layer(polys: &[Rings], cell: f64, p: &SegParams, progress: &dyn ProgressSink) -> LayerCut {
-    let best = search::search(polys, cell, p.rotations, p.translations, progress);
-    let raw = cut::cut(polys, &best.grid);
-    LayerCut { grid: best.grid, raw, cost: best.cost, plain: best.plain_cost, configs: best.configurations }
-}
-
-/// The layer's final pieces, one per group of raw pieces, coded by their
-/// home cell (the cell of the largest member) counted from `first`.
-fn build_pieces(
-    li: usize,
-    l: &Layer,
-    c: &LayerCut,
-    groups: &[Vec<usize>],
-    first: [i32; 2],
-    area: fit::Printable,
-    margin_mm: f64,
-) -> Result<Vec<Piece>, SegError> {
-    let raw = &c.raw;
-    let mut out: Vec<Piece> = Vec::with_capacity(groups.len());
-    let mut last_home: Option<[i32; 2]> = None;
-    let mut k = 0usize;
-    for members in groups {
-        let big = members
-            .iter()
-            .copied()
-            .max_by(|&a, &b| raw[a].area.total_cmp(&raw[b].area).then(b.cmp(&a)))
-            .unwrap_or(members[0]);
-        let home = raw[big].cell;
-        k = if last_home == Some(home) { k + 1 } else { 0 };
-        last_home = Some(home);
-        let code = format!(
-            "{}-C{}R{}{}",
-            l.code,
-            home[0] - first[0] + 1,
-            home[1] - first[1] + 1,
-            if k == 0 { String::new() } else { letters(k) }
-        );
-        let (shapes, grid) = (union(raw, members), &c.grid);
-        let model: Vec<Rings> = shapes
-            .iter()
-            .map(|r| r.iter().map(|ring| ring.iter().map(|&q| grid.from_grid(q)).collect()).collect())
-            .collect();
-        let h = landscaper_geom::convex_hull(model.iter().flat_map(|r| r[0].iter().copied()));
-        let fits = fit::place(&h, area, margin_mm, &[-grid.rotation, 0.0])
-            .ok_or_else(|| SegError::DoesNotFit(code.clone()))?;
-        let mut cells: Vec<[i32; 2]> = members.iter().map(|&m| raw[m].cell).collect();
-        cells.sort_unstable();
-        cells.dedup();
-        out.push(Piece { code, layer: li, cells, area_mm2: geom::multi_area(&model), area: to_multi(&model), fits });
-    }
+    let mut pieces = code::split_bodies(pieces, area, p.margin_mm)?;
+    code::assign(&mut pieces, layers, &features);
+    let mut out = Segmented { pieces, layers: summaries, cell_mm: cell };
+    recount(&mut out);
     Ok(out)
 }
 
-/// What happened to one layer of `a` cells' area.
-fn summarise(
-    l: &Layer,
-    whole: bool,
-    dropped: usize,
-    a: f64,
-    c: &LayerCut,
-    first: [i32; 2],
-    out: &[Piece],
-) -> LayerSummary {
-    let lower = if a > 0.0 { a.ceil().powi(2) / a } else { 0.0 };
-    let summary = LayerSummary {
+/// What happened to one layer of `a` cells' area whose features gave `d`.
+fn summarise(l: &Layer, mode: GridMode, d: &[unit::Done], dropped: usize, a: f64) -> LayerSummary {
+    let cost: f64 = d.iter().map(|d| d.cost).sum();
+    let lower: f64 = d.iter().map(|d| d.lower).sum();
+    LayerSummary {
         name: l.name.clone(),
         area_cells: a,
-        whole,
-        rotation: c.grid.rotation,
-        translation: c.grid.translation,
-        grid_origin: c.grid.origin,
-        first_cell: first,
-        cost: c.cost,
-        plain_cost: c.plain,
+        whole: d.iter().all(|d| d.grid.is_none()),
+        grid: mode,
+        features: d.len(),
+        grids: d.iter().filter_map(|d| d.grid.clone()).collect(),
+        cost,
+        plain_cost: d.iter().map(|d| d.plain).sum(),
         lower_bound: lower,
-        cost_ratio: if lower > 0.0 { c.cost / lower } else { 1.0 },
-        pieces_before_merge: c.raw.len(),
-        pieces: out.len(),
-        smallest_piece_mm2: out.iter().map(|p| p.area_mm2).fold(f64::INFINITY, f64::min),
-        configurations: c.configs,
+        cost_ratio: if lower > 0.0 { cost / lower } else { 1.0 },
+        pieces_before_merge: d.iter().map(|d| d.raw).sum(),
+        pieces: 0,
+        smallest_piece_mm2: 0.0,
+        configurations: d.iter().map(|d| d.configs).sum(),
         dropped_components: dropped,
         thin_parts: 0,
         thin_mm2: 0.0,
         merged_parts: 0,
         merged_mm2: 0.0,
-    };
-    LayerSummary { smallest_piece_mm2: if out.is_empty() { 0.0 } else { summary.smallest_piece_mm2 }, ..summary }
-}
-
-/// The union of some raw pieces (grid frame); pieces of one cut share their
-/// edges exactly, so the union removes the cuts between them.
-fn union(raw: &[cut::RawPiece], members: &[usize]) -> Vec<Rings> {
-    if members.len() == 1 {
-        return vec![raw[members[0]].rings.clone()];
+        other: None,
     }
-    let subj: Vec<Rings> = members.iter().map(|&m| raw[m].rings.clone()).collect();
-    let none: Vec<Rings> = Vec::new();
-    subj.overlay_as::<i64>(&none, OverlayRule::Union, FillRule::NonZero)
 }
 
-/// Suffix letters: 1 → "b", 25 → "z", 26 → "aa", …
-fn letters(mut k: usize) -> String {
-    let mut s = Vec::new();
-    loop {
-        s.push(b'a' + (k % 26) as u8);
-        if k < 26 {
-            break;
+/// The figures of a layer in the other mode.
+fn other_mode(grid: GridMode, d: &[unit::Done]) -> OtherMode {
+    OtherMode {
+        grid,
+        cost: d.iter().map(|d| d.cost).sum(),
+        pieces: d.iter().map(|d| d.pieces.iter().map(|p| p.area.0.len()).sum::<usize>()).sum(),
+        grids: d.iter().filter(|d| d.grid.is_some()).count(),
+    }
+}
+
+/// Sets the piece counts and smallest areas of the layers and their grids
+/// from the pieces.
+pub(crate) fn recount(s: &mut Segmented) {
+    for (li, l) in s.layers.iter_mut().enumerate() {
+        let own = || s.pieces.iter().filter(move |p| p.layer == li);
+        l.pieces = own().count();
+        l.smallest_piece_mm2 = own().map(|p| p.area_mm2).reduce(f64::min).unwrap_or(0.0);
+        for g in &mut l.grids {
+            g.pieces = own().filter(|p| p.feature == g.feature).count();
         }
-        k = k / 26 - 1;
     }
-    s.reverse();
-    String::from_utf8(s).unwrap_or_default()
 }
 
 /// The pieces as `(code, layer name, footprint in model mm)`, for GeoJSON

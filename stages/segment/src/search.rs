@@ -43,13 +43,12 @@ impl Grid {
     }
 }
 
-/// The searched rotations: `k·(π/4)/(d−1)` for `k = 0..d`, both ends of
-/// `[0, π/4]` included (one rotation, 0, when `d = 1`).
+/// The searched rotations: `k·(π/2)/d` for `k = 0..d`, in `[0, π/2)` (a
+/// square grid turned by π/2 is the same grid, but θ and π/2 − θ cut a shape
+/// that is not mirror-symmetric differently). `d = 18` is every 5°.
 pub fn rotations(d: u32) -> Vec<f64> {
-    if d <= 1 {
-        return vec![0.0];
-    }
-    (0..d).map(|k| k as f64 * std::f64::consts::FRAC_PI_4 / (d - 1) as f64).collect()
+    let d = d.max(1);
+    (0..d).map(|k| (k as f64 * 90.0 / d as f64).to_radians()).collect()
 }
 
 /// The outcome of the search.

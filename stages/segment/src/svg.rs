@@ -1,10 +1,11 @@
 //! `OUT/segments.svg`: one panel per layer, stacked, with every piece filled,
-//! outlined and labelled with its code, and the chosen grid drawn faintly.
+//! outlined and labelled with its code, and each cut feature's grid drawn
+//! faintly.
 //! Units are model millimetres (north up).
 
 use crate::geom::Pt;
 use crate::search::Grid;
-use crate::{Layer, LayerSummary, Piece, Segmented};
+use crate::{FeatureGrid, Layer, LayerSummary, Piece, Segmented};
 use geo::InteriorPoint;
 use landscaper_geom::points_bbox;
 use std::fmt::Write;
@@ -28,7 +29,19 @@ pub fn svg(layers: &[Layer], s: &Segmented) -> String {
             .flat_map(|p| p.exterior().0.iter().map(|c| [c.x, c.y]))
             .collect();
         let Some(b) = points_bbox(pts.iter().copied()) else { continue };
-        let lines = if sum.whole { Vec::new() } else { grid_lines(&pts, sum, s.cell_mm) };
+        let lines: Vec<[Pt; 2]> = sum
+            .grids
+            .iter()
+            .flat_map(|g| {
+                let own: Vec<Pt> = pieces
+                    .iter()
+                    .filter(|p| p.feature == g.feature)
+                    .flat_map(|p| p.area.0.iter())
+                    .flat_map(|p| p.exterior().0.iter().map(|c| [c.x, c.y]))
+                    .collect();
+                grid_lines(&own, g, s.cell_mm)
+            })
+            .collect();
         let all: Vec<Pt> = pts.iter().copied().chain(lines.iter().flatten().copied()).collect();
         let b = points_bbox(all.iter().copied()).unwrap_or(b);
         let (w, h) = (b[1][0] - b[0][0], b[1][1] - b[0][1]);
@@ -37,14 +50,14 @@ pub fn svg(layers: &[Layer], s: &Segmented) -> String {
         let tx = |p: Pt| [p[0] - b[0][0] + pad, top + (b[1][1] - p[1])];
         let _ = writeln!(
             body,
-            "<text x=\"{pad}\" y=\"{:.2}\" font-size=\"9\" font-family=\"sans-serif\">{} ({}): {} pieces, cost {:.3}, lower bound {:.3}, rotation {:.1}°</text>",
+            "<text x=\"{pad}\" y=\"{:.2}\" font-size=\"9\" font-family=\"sans-serif\">{} ({}): {} pieces, cost {:.3}, lower bound {:.3}, {}</text>",
             y0 + title,
             esc(&layer.name),
             esc(&layer.code),
             sum.pieces,
             sum.cost,
             sum.lower_bound,
-            sum.rotation.to_degrees()
+            grids_caption(sum)
         );
         piece_paths(&mut body, &pieces, &tx);
         line_elements(&mut body, &lines, &tx);
@@ -56,10 +69,20 @@ pub fn svg(layers: &[Layer], s: &Segmented) -> String {
     )
 }
 
-/// The chosen grid's lines over the layer's extent (the points `pts`) in
+/// How many features the layer has and how they were cut.
+fn grids_caption(sum: &LayerSummary) -> String {
+    let f = if sum.features == 1 { "1 feature".to_string() } else { format!("{} features", sum.features) };
+    match sum.grids.as_slice() {
+        [] => format!("{f}, none cut"),
+        [g] => format!("{f}, 1 cut on a grid at {:.1}°", g.rotation.to_degrees()),
+        gs => format!("{f}, {} cut on their own grids", gs.len()),
+    }
+}
+
+/// A feature's chosen grid's lines over its extent (the points `pts`) in
 /// the grid frame, as segments in model mm.
-fn grid_lines(pts: &[Pt], sum: &LayerSummary, l: f64) -> Vec<[Pt; 2]> {
-    let grid = Grid { rotation: sum.rotation, translation: sum.translation, origin: sum.grid_origin, cell_mm: l };
+fn grid_lines(pts: &[Pt], g: &FeatureGrid, l: f64) -> Vec<[Pt; 2]> {
+    let grid = Grid { rotation: g.rotation, translation: g.translation, origin: g.grid_origin, cell_mm: l };
     let mut lines: Vec<[Pt; 2]> = Vec::new();
     let g: Vec<Pt> = pts.iter().map(|&p| grid.to_grid(p)).collect();
     if let Some(gb) = points_bbox(g.iter().copied()) {

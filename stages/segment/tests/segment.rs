@@ -176,8 +176,7 @@ fn equal_pieces_reach_the_lower_bound() {
     // Figure 8a/b: 1.8 × 0.9 cells; a cut at its middle (t = 0.9) gives two
     // equal pieces: cost = ⌈A⌉²/A.
     let l = layer("water", "W", vec![poly(&rect(10.0, 20.0, 1.8 * 190.0, 0.9 * 190.0), &[])]);
-    let p = SegParams { min_piece_area_mm2: 0.0, ..params() };
-    let s = check_all(std::slice::from_ref(&l), &p);
+    let s = check_all(std::slice::from_ref(&l), &params());
     let sum = &s.layers[0];
     assert!(!sum.whole);
     assert!((sum.cost - sum.lower_bound).abs() < 1e-9, "{sum:?}");
@@ -200,12 +199,16 @@ fn never_worse_than_the_plain_grid() {
         layer("holes", "H", vec![with_holes()]),
         layer("small", "S", many_small()),
     ];
-    let s = segment(&layers, &params(), &NoProgress).unwrap();
-    for (l, mp) in s.layers.iter().zip(&layers) {
-        assert!(l.cost <= l.plain_cost, "{l:?}");
-        let plain = configuration_cost(&mp.area, s.cell_mm, 0.0, [0.0, 0.0]);
-        assert!((plain - l.plain_cost).abs() < 1e-9 * plain);
-        assert_eq!(l.configurations, 1000);
+    for grid in [GridMode::Layer, GridMode::Feature] {
+        let s = segment(&layers, &SegParams { grid, ..params() }, &NoProgress).unwrap();
+        for (l, mp) in s.layers.iter().zip(&layers) {
+            assert!(l.cost <= l.plain_cost, "{l:?}");
+            if grid == GridMode::Layer {
+                let plain = configuration_cost(&mp.area, s.cell_mm, 0.0, [0.0, 0.0]);
+                assert!((plain - l.plain_cost).abs() < 1e-9 * plain);
+                assert_eq!(l.configurations, 1800, "18 rotations × 10 × 10 translations");
+            }
+        }
     }
 }
 
@@ -231,17 +234,52 @@ fn circle_bed() {
 }
 
 #[test]
-fn many_small_components_are_grouped_per_cell() {
+fn every_small_feature_is_a_piece_of_its_own() {
     let l = layer("buildings", "U", many_small());
-    let s = check_all(std::slice::from_ref(&l), &params());
-    // 400 features of 20–48 mm²: those below 25 mm² are grouped per cell, the
-    // rest stay separate pieces.
-    assert!(s.pieces.len() < 400);
-    assert!(s.pieces.iter().all(|p| p.area_mm2 >= 20.0));
-    assert!(s.pieces.iter().any(|p| p.area.0.len() > 1));
-    let small = SegParams { min_piece_area_mm2: 10_000.0, ..params() };
-    let s2 = check_all(std::slice::from_ref(&l), &small);
-    assert!(s2.pieces.len() <= 16, "{}", s2.pieces.len());
+    for grid in [GridMode::Feature, GridMode::Layer] {
+        let s = check_all(std::slice::from_ref(&l), &SegParams { grid, ..params() });
+        // 400 features of 20–48 mm²: 400 pieces, each one body.
+        assert_eq!(s.pieces.len(), 400);
+        assert!(s.pieces.iter().all(|p| p.area.0.len() == 1));
+        if grid == GridMode::Feature {
+            // Numbered in reading order: the top row first, left to right.
+            assert_eq!(s.layers[0].features, 400);
+            assert!(s.layers[0].whole && s.layers[0].grids.is_empty());
+            let first = &s.pieces[0];
+            assert_eq!(first.code, "U1");
+            assert!((first.area.0[0].exterior().0[0].x - 1.0).abs() < 1e-9, "{:?}", first.area);
+            assert!(first.area.0[0].exterior().0.iter().all(|c| c.y > 570.0));
+            assert_eq!(s.pieces[399].code, "U400");
+        }
+    }
+}
+
+#[test]
+fn pieces_are_one_body_where_a_cell_holds_several_parts() {
+    // A U of two 40 mm arms 300 mm tall joined at the bottom: cut by a grid,
+    // the cells across the arms hold two parts each.
+    let u = poly(
+        &[
+            [0.0, 0.0],
+            [400.0, 0.0],
+            [400.0, 300.0],
+            [360.0, 300.0],
+            [360.0, 40.0],
+            [40.0, 40.0],
+            [40.0, 300.0],
+            [0.0, 300.0],
+        ],
+        &[],
+    );
+    for grid in [GridMode::Feature, GridMode::Layer] {
+        let s = check_all(&[layer("w", "W", vec![u.clone()])], &SegParams { grid, ..params() });
+        assert!(s.pieces.len() >= 3, "{:?}", s.layers[0]);
+        assert!(
+            s.pieces.iter().all(|p| p.area.0.len() == 1),
+            "{:?}",
+            s.pieces.iter().map(|p| &p.code).collect::<Vec<_>>()
+        );
+    }
 }
 
 #[test]
@@ -257,14 +295,45 @@ fn small_features_are_dropped_and_counted() {
 #[test]
 fn a_layer_that_fits_stays_whole() {
     // 230 × 150 fits 190 × 240 rotated by 90°.
-    let s = check_all(
-        &[layer("w", "W", vec![poly(&rect(0.0, 0.0, 230.0, 150.0), &[]), poly(&rect(0.0, 160.0, 20.0, 20.0), &[])])],
-        &params(),
-    );
+    let l = layer("w", "W", vec![poly(&rect(0.0, 0.0, 230.0, 150.0), &[]), poly(&rect(0.0, 160.0, 20.0, 20.0), &[])]);
+    let s = check_all(std::slice::from_ref(&l), &params());
     assert!(s.layers[0].whole);
-    assert_eq!(s.pieces.len(), 2);
+    assert_eq!(s.layers[0].features, 2);
+    // Features in reading order: the small square above comes first.
+    let codes: Vec<(&str, f64)> = s.pieces.iter().map(|p| (p.code.as_str(), p.area_mm2)).collect();
+    assert_eq!(codes, vec![("W1", 400.0), ("W2", 230.0 * 150.0)]);
+    let s = check_all(std::slice::from_ref(&l), &SegParams { grid: GridMode::Layer, ..params() });
     assert_eq!(s.pieces[0].code, "W-C1R1");
     assert_eq!(s.pieces[1].code, "W-C1R1b");
+    let one = layer("w", "W", vec![poly(&rect(0.0, 0.0, 230.0, 150.0), &[])]);
+    assert_eq!(check_all(&[one], &params()).pieces[0].code, "W");
+}
+
+#[test]
+fn features_get_their_own_grids_and_numbers_in_the_codes() {
+    // Two lakes far apart, each 1.8 × 0.9 cells, one turned by 60°: each on
+    // its own grid reaches the lower bound; one grid for both cannot.
+    let (sn, c) = 60f64.to_radians().sin_cos();
+    let turned: Vec<[f64; 2]> = rect(0.0, 0.0, 1.8 * 190.0, 0.9 * 190.0)
+        .iter()
+        .map(|p| [c * p[0] - sn * p[1] + 800.0, sn * p[0] + c * p[1]])
+        .collect();
+    let l = layer("w", "W", vec![poly(&rect(0.0, 0.0, 1.8 * 190.0, 0.9 * 190.0), &[]), poly(&turned, &[])]);
+    let feat = check_all(std::slice::from_ref(&l), &SegParams { compare: true, ..params() });
+    let sum = &feat.layers[0];
+    assert_eq!((sum.features, sum.grids.len()), (2, 2));
+    assert!((sum.cost_ratio - 1.0).abs() < 1e-6, "{sum:?}");
+    let other = sum.other.as_ref().expect("compared");
+    assert_eq!(other.grid, GridMode::Layer);
+    assert!(other.cost > sum.cost + 0.1, "{other:?} vs {}", sum.cost);
+    let lay = check_all(std::slice::from_ref(&l), &SegParams { grid: GridMode::Layer, ..params() });
+    assert!((lay.layers[0].cost - other.cost).abs() < 1e-9);
+    assert_eq!(lay.layers[0].pieces, other.pieces);
+    // Codes name the feature: the turned lake reaches higher, so it is feature 1.
+    let mut codes: Vec<&str> = feat.pieces.iter().map(|p| p.code.as_str()).collect();
+    codes.sort();
+    assert!(codes.iter().all(|c| c.starts_with("W1-C") || c.starts_with("W2-C")), "{codes:?}");
+    assert_eq!(codes.len(), 4);
 }
 
 #[test]
@@ -302,19 +371,30 @@ fn bad_parameters_are_errors() {
 
 #[test]
 fn rotated_shape_is_found_by_the_rotated_grid() {
-    // Figure 8 again, rotated by 30° (a searched rotation with d = 10).
-    let a = 30f64.to_radians();
-    let (c, s) = (a.cos(), a.sin());
-    let pts: Vec<[f64; 2]> = rect(0.0, 0.0, 1.8 * 190.0, 0.9 * 190.0)
-        .iter()
-        .map(|p| [c * p[0] - s * p[1] + 40.0, s * p[0] + c * p[1] + 5.0])
-        .collect();
-    let l = layer("w", "W", vec![poly(&pts, &[])]);
-    let p = SegParams { min_piece_area_mm2: 0.0, ..params() };
-    let out = check_all(std::slice::from_ref(&l), &p);
-    let sum = &out.layers[0];
-    assert!((sum.rotation - a).abs() < 1e-9, "{sum:?}");
-    assert!((sum.cost_ratio - 1.0).abs() < 1e-6, "{sum:?}");
+    // Figure 8 again, rotated by 30° and by 60° (both searched rotations
+    // with d = 18; 60° lies outside the paper's [0, π/4]).
+    for deg in [30.0f64, 60.0] {
+        let a = deg.to_radians();
+        let (c, s) = (a.cos(), a.sin());
+        let pts: Vec<[f64; 2]> = rect(0.0, 0.0, 1.8 * 190.0, 0.9 * 190.0)
+            .iter()
+            .map(|p| [c * p[0] - s * p[1] + 40.0, s * p[0] + c * p[1] + 5.0])
+            .collect();
+        let l = layer("w", "W", vec![poly(&pts, &[])]);
+        let out = check_all(std::slice::from_ref(&l), &params());
+        let sum = &out.layers[0];
+        assert!((sum.grids[0].rotation - a).abs() < 1e-9, "{deg}: {sum:?}");
+        assert!((sum.cost_ratio - 1.0).abs() < 1e-6, "{deg}: {sum:?}");
+    }
+}
+
+#[test]
+fn rotations_cover_a_quarter_turn_in_five_degree_steps() {
+    let r = rotations(18);
+    assert_eq!(r.len(), 18);
+    assert_eq!(r[0], 0.0);
+    assert!((r[6].to_degrees() - 30.0).abs() < 1e-12 && (r[12].to_degrees() - 60.0).abs() < 1e-12);
+    assert!((r[17].to_degrees() - 85.0).abs() < 1e-12);
 }
 
 #[test]

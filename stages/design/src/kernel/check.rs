@@ -26,6 +26,8 @@ pub struct MeshReport {
     /// Distinct vertex indices at the same position (used by some triangle):
     /// tools that match vertices by position (STL) would see a different mesh.
     pub coincident_vertices: usize,
+    /// Connected bodies: sets of triangles joined through shared edges.
+    pub bodies: usize,
     /// Signed volume (mm³): positive for an outward-oriented closed mesh.
     pub volume_mm3: f64,
     /// Bounding box `[min, max]` of the used vertices (mm).
@@ -33,9 +35,10 @@ pub struct MeshReport {
 }
 
 impl MeshReport {
-    /// Ok if the mesh is closed, manifold, consistently oriented, free of
-    /// degenerate and duplicate triangles, has a positive volume and fits in a
-    /// printer volume of `max` (x, y, z extents in mm); else says what is wrong.
+    /// Ok if the mesh is one body, closed, manifold, consistently oriented,
+    /// free of degenerate and duplicate triangles, has a positive volume and
+    /// fits in a printer volume of `max` (x, y, z extents in mm); else says
+    /// what is wrong.
     pub fn is_printable(&self, max: [f64; 3]) -> Result<(), String> {
         let mut bad = Vec::new();
         if self.triangles == 0 {
@@ -53,6 +56,9 @@ impl MeshReport {
             if n > 0 {
                 bad.push(format!("{n} {what}"));
             }
+        }
+        if self.bodies > 1 {
+            bad.push(format!("it is {} separate bodies", self.bodies));
         }
         if self.volume_mm3.is_nan() || self.volume_mm3 <= 0.0 {
             bad.push(format!("its volume is {} mm³ (inside out or empty)", self.volume_mm3));
@@ -82,6 +88,7 @@ pub fn check(s: &Solid) -> MeshReport {
         degenerate_triangles: 0,
         duplicate_triangles: 0,
         coincident_vertices: 0,
+        bodies: 0,
         volume_mm3: 0.0,
         bbox: [[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]],
     };
@@ -120,6 +127,7 @@ pub fn check(s: &Solid) -> MeshReport {
             _ => r.non_manifold_edges += 1,
         }
     }
+    r.bodies = bodies(s);
     let mut positions: HashMap<[u64; 3], ()> = HashMap::new();
     for (i, v) in s.vertices.iter().enumerate() {
         if !used[i] {
@@ -146,6 +154,33 @@ pub fn check(s: &Solid) -> MeshReport {
         })
         .sum();
     r
+}
+
+/// The number of sets of triangles joined through shared edges (triangles
+/// with an index out of range are left out).
+fn bodies(s: &Solid) -> usize {
+    let nv = s.vertices.len() as u32;
+    let tris: Vec<&[u32; 3]> = s.triangles.iter().filter(|t| t.iter().all(|&v| v < nv)).collect();
+    let mut parent: Vec<u32> = (0..tris.len() as u32).collect();
+    fn find(parent: &mut [u32], mut x: u32) -> u32 {
+        while parent[x as usize] != x {
+            parent[x as usize] = parent[parent[x as usize] as usize];
+            x = parent[x as usize];
+        }
+        x
+    }
+    let mut first: HashMap<(u32, u32), u32> = HashMap::with_capacity(tris.len() * 2);
+    for (i, t) in tris.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let j = *first.entry((a.min(b), a.max(b))).or_insert(i as u32);
+            let (ra, rb) = (find(&mut parent, i as u32), find(&mut parent, j));
+            if ra != rb {
+                parent[ra.max(rb) as usize] = ra.min(rb);
+            }
+        }
+    }
+    (0..tris.len() as u32).filter(|&i| find(&mut parent, i) == i).count()
 }
 
 /// Counts the edges of `t` in `edges`: undirected edge (low, high) -> (uses
