@@ -45,7 +45,9 @@ fn check(config: &str) {
         let dropped = s.segmented.layers[li].dropped_components;
         if dropped == 0 {
             let rel = (sum - layer.area.unsigned_area()).abs() / layer.area.unsigned_area();
-            assert!(rel < 1e-8, "{config} {}: pieces cover {sum} of {} mm²", layer.name, layer.area.unsigned_area());
+            // (pieces split where the fit offset parts them are cut by a
+            // buffer and two boolean operations: a few 1e-8 of the area)
+            assert!(rel < 1e-7, "{config} {}: pieces cover {sum} of {} mm²", layer.name, layer.area.unsigned_area());
         }
         for (a, b) in pieces.iter().zip(pieces.iter().skip(1)).take(200) {
             let overlap = a.area.intersection(&b.area).unsigned_area();

@@ -332,7 +332,7 @@ mod tests {
                 let mut cells: Vec<Option<Rect<f64>>> = vec![None; code.chars().count()];
                 for p in &o.0 {
                     let r = p.bounding_rect().unwrap();
-                    let i = ((r.min().x + s) / h).floor() as usize;
+                    let i = ((r.min().x + s) / text_advance(h, s)).floor() as usize;
                     let grown = match cells[i] {
                         None => r,
                         Some(c) => Rect::new(

@@ -17,6 +17,7 @@
 pub mod estimate;
 pub mod files;
 mod font;
+mod index;
 mod label;
 mod params;
 mod place;

@@ -9,6 +9,7 @@ use geo_types::MultiPolygon;
 use landscaper_design::Designed;
 use landscaper_model::config::Bed;
 
+use crate::index::{Index, Lines, Word};
 use crate::label::label_point;
 use crate::types::Session;
 use crate::{PackParams, Packed};
@@ -55,6 +56,19 @@ fn path_d(mp: &MultiPolygon<f64>, f: &dyn Fn(f64, f64) -> Pt) -> String {
         }
     }
     d
+}
+
+/// A faint grey line from `a` to `b`, `width` wide.
+fn faint_line(o: &mut String, a: Pt, b: Pt, width: f64) {
+    let _ = writeln!(
+        o,
+        r##"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="#c8c8c8" stroke-width="{}"/>"##,
+        n(a[0]),
+        n(a[1]),
+        n(b[0]),
+        n(b[1]),
+        n(width)
+    );
 }
 
 /// A label's font size so that `text` fits in a circle of radius `r`
@@ -222,14 +236,19 @@ fn layer_order(designed: &Designed) -> Vec<String> {
 /// The assembly guide: the model from above, one panel per step (the base
 /// first, then the layers in the design output's order). A step's pieces are
 /// outlined in their material's colour with their code at their pole of
-/// inaccessibility; what earlier steps placed is shown grey. Pieces not in any
-/// session are dashed. A legend lists the steps: colour, layer, material,
-/// pieces. Every piece's code is one `<text>` element.
+/// inaccessibility, or where it would be too small to read, a dot there and
+/// the code in the list below the legend by its square of the panels' index
+/// (lettered columns, numbered rows); what earlier steps placed is shown
+/// grey. Pieces not in any session are dashed. A legend lists the steps:
+/// colour, layer, material, pieces. Every piece's code is one `<text>`
+/// element.
 pub fn assembly_svg(designed: &Designed, packed: &Packed) -> String {
     let layers = layer_order(designed);
     let printed: BTreeSet<&str> =
         packed.sessions.iter().flat_map(|s| s.placements.iter().map(|p| p.code.as_str())).collect();
-    let g = Guide::new(designed, layers.len());
+    let g0 = Guide::new(designed, layers.len(), 0);
+    let (small, list) = small_codes(designed, &layers, &g0);
+    let g = Guide::new(designed, layers.len(), list.len());
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -244,11 +263,12 @@ pub fn assembly_svg(designed: &Designed, packed: &Packed) -> String {
     let all = g.all;
     let f = move |x: f64, y: f64| [x - all[0][0], all[1][1] - y];
     placed_defs(&mut o, designed, &layers, &g, &f);
-    let guide = Steps { designed, printed: &printed, g: &g, f: &f };
+    let guide = Steps { designed, printed: &printed, g: &g, f: &f, small: &small };
     for (k, layer) in layers.iter().enumerate() {
         guide.step(&mut o, k, layer);
     }
     guide.legend(&mut o, &layers);
+    guide.list(&mut o, &layers, &list);
     o.push_str("</svg>\n");
     o
 }
@@ -286,7 +306,7 @@ struct Guide {
 impl Guide {
     /// The layout of `designed`'s guide in `steps` panels (at most three a
     /// row) above the legend.
-    fn new(designed: &Designed, steps: usize) -> Guide {
+    fn new(designed: &Designed, steps: usize, list_lines: usize) -> Guide {
         let all = points_bbox(designed.pieces.iter().flat_map(|p| {
             p.footprint.0.iter().flat_map(|q| q.exterior().0.iter().map(|c| [c.x, c.y])).collect::<Vec<_>>()
         }))
@@ -297,11 +317,40 @@ impl Guide {
         let cols = steps.clamp(1, 3);
         let rows = steps.div_ceil(cols).max(1);
         let (cw, ch) = (mw + gap, mh + gap + title);
-        let legend_h = (steps as f64 + 1.5) * 6.0 * unit + gap;
+        let list_h = if list_lines == 0 { 0.0 } else { (list_lines as f64 + 2.0) * LIST_LINE * unit };
+        let legend_h = (steps as f64 + 1.5) * 6.0 * unit + gap + list_h;
         let (w, h) = (cols as f64 * cw + gap, rows as f64 * ch + gap + legend_h);
         let (sw, fs_title) = (0.25 * unit, 4.0 * unit);
         Guide { all, mw, unit, gap, title, cols, rows, cw, ch, w, h, sw, fs_title }
     }
+}
+
+/// The smallest font size (in guide units, 1 % of the model) a code is
+/// drawn at in its piece; smaller ones go to the list.
+const LEGIBLE: f64 = 2.0;
+/// The list's font size and line height (guide units).
+const LIST_FONT: f64 = 3.0;
+/// See `LIST_FONT`.
+const LIST_LINE: f64 = 4.5;
+
+/// The codes too small to read in their pieces, and the list's lines.
+fn small_codes<'a>(designed: &'a Designed, layers: &[String], g: &Guide) -> (BTreeSet<&'a str>, Lines) {
+    let index = Index::new(g.all);
+    let mut small = BTreeSet::new();
+    let mut steps = Vec::new();
+    for (k, layer) in layers.iter().enumerate() {
+        let mut entries = Vec::new();
+        for p in designed.pieces.iter().filter(|p| &p.layer == layer) {
+            let (c, r) = label_point(&p.footprint);
+            if font_size(&p.code, r, 0.0, 4.0 * g.unit) < LEGIBLE * g.unit {
+                small.insert(p.code.as_str());
+                entries.push((index.square(c), p.code.clone()));
+            }
+        }
+        steps.push((format!("Step {}, {layer}:", k + 1), entries));
+    }
+    let width = g.w - 2.0 * g.gap;
+    (small, crate::index::lines(&steps, width, LIST_FONT * g.unit * 0.7))
 }
 
 /// Every layer but the last once in grey, for the later panels to show as placed.
@@ -326,6 +375,8 @@ struct Steps<'a> {
     g: &'a Guide,
     /// Model mm to a panel's frame.
     f: &'a dyn Fn(f64, f64) -> Pt,
+    /// The codes too small to draw in their pieces (in the list).
+    small: &'a BTreeSet<&'a str>,
 }
 
 impl Steps<'_> {
@@ -368,7 +419,64 @@ impl Steps<'_> {
         }
         for p in &mine {
             let (c, r) = label_point(&p.footprint);
-            text(o, f(c[0], c[1]), font_size(&p.code, r, 0.6 * unit, 4.0 * unit), "black", &p.code);
+            let q = f(c[0], c[1]);
+            if self.small.contains(p.code.as_str()) {
+                let _ =
+                    writeln!(o, r#"<circle cx="{}" cy="{}" r="{}" fill="black"/>"#, n(q[0]), n(q[1]), n(0.4 * unit));
+            } else {
+                text(o, q, font_size(&p.code, r, LEGIBLE * unit, 4.0 * unit), "black", &p.code);
+            }
+        }
+        self.index(o);
+        o.push_str("</g>\n");
+    }
+
+    /// The panel's index: faint square lines, columns lettered below the
+    /// panel, rows numbered left of it.
+    fn index(&self, o: &mut String) {
+        let (g, f) = (self.g, self.f);
+        let ix = Index::new(g.all);
+        let (x0, y1) = (g.all[0][0], g.all[1][1]);
+        let [w, h] = [g.all[1][0] - x0, y1 - g.all[0][1]];
+        let fs = 2.2 * g.unit;
+        for i in 0..ix.cols {
+            let x = x0 + i as f64 * ix.side;
+            if i > 0 {
+                faint_line(o, f(x, y1), f(x, y1 - h), g.sw / 2.0);
+            }
+            let c = f((x + ix.side / 2.0).min(x0 + w), y1 - h);
+            text(o, [c[0], c[1] + 2.0 * g.unit], fs, "#707070", &Index::column(i).to_string());
+        }
+        for j in 0..ix.rows {
+            let y = y1 - j as f64 * ix.side;
+            if j > 0 {
+                faint_line(o, f(x0, y), f(x0 + w, y), g.sw / 2.0);
+            }
+            let c = f(x0, (y - ix.side / 2.0).max(y1 - h));
+            text(o, [c[0] - 2.0 * g.unit, c[1]], fs, "#707070", &(j + 1).to_string());
+        }
+    }
+
+    /// The codes too small to draw in their pieces, by step and square.
+    fn list(&self, o: &mut String, layers: &[String], lines: &Lines) {
+        if lines.is_empty() {
+            return;
+        }
+        let g = self.g;
+        let top = g.gap + g.rows as f64 * g.ch + (layers.len() as f64 + 2.5) * 6.0 * g.unit;
+        let _ = writeln!(o, r#"<g id="small-pieces">"#);
+        let head = "Pieces too small for their code above, each a dot there, by step and square:";
+        text_left(o, [g.gap, top], LIST_FONT * g.unit, "black", head);
+        for (k, line) in lines.iter().enumerate() {
+            let y = top + (k as f64 + 1.5) * LIST_LINE * g.unit;
+            for (x, w) in line {
+                let (fill, s) = match w {
+                    Word::Step(s) => ("black", s),
+                    Word::Square(s) => ("#707070", s),
+                    Word::Code(s) => ("black", s),
+                };
+                text_left(o, [g.gap + x, y], LIST_FONT * g.unit, fill, s);
+            }
         }
         o.push_str("</g>\n");
     }

@@ -208,7 +208,9 @@ pub struct OtherMode {
     pub grid: GridMode,
     /// `Σ 1/a_i` before merging.
     pub cost: f64,
-    /// Pieces after merging.
+    /// Pieces after merging (before [`run`] removes thin parts and splits
+    /// what the fit offset would part, which the chosen mode's count
+    /// includes).
     pub pieces: usize,
     /// Grids placed (features cut).
     pub grids: usize,

@@ -7,13 +7,14 @@
 //! The islands are found with the functions design uses (the kernel's
 //! `shrink`, then the model's `remove_thin`); the part of the piece within
 //! half the clearance of an island is that island's piece (the larger
-//! island first where two reach), and what no island reaches (the necks
-//! themselves, which print as nothing) leaves the piece and its layer.
+//! island first where two reach), less what of it would print too thin,
+//! and what no island reaches (the necks themselves, which print as
+//! nothing) leaves the piece and its layer.
 
 use geo::{Area, BooleanOps};
 use geo_types::{MultiPolygon, Polygon};
 use landscaper_geom::{drop_slivers, grow, shrink};
-use landscaper_model::width::{remove_thin, Thinned};
+use landscaper_model::width::{printed_thin, remove_thin, Thinned};
 use rayon::prelude::*;
 
 use crate::{Layer, SegParams, Segmented};
@@ -66,7 +67,11 @@ fn split(area: &MultiPolygon<f64>, width: f64, clearance: f64) -> Option<Vec<Mul
         let reach = grow(&MultiPolygon(vec![island]), clearance / 2.0 + REACH_MM);
         let part = area.intersection(&reach).difference(&taken);
         taken = taken.union(&part);
-        parts.push(part);
+        // Where the reach meets the outline at a sharp angle it can leave a
+        // wedge that prints too thin: it goes with the neck, as segment's
+        // thin cuts take such wedges from every piece.
+        let thin = printed_thin(&part, width, clearance);
+        parts.push(if thin.0.is_empty() { part } else { part.difference(&thin) });
     }
     Some(parts)
 }
