@@ -159,10 +159,7 @@ pub fn segment_params(cfg: &Config) -> SegParams {
             .filter(|c| c.kind == landscaper_model::FeatureKind::Building)
             .map(|c| c.name.clone())
             .collect(),
-        grid: match cfg.segmentation.grid {
-            landscaper_model::config::GridMode::Feature => landscaper_segment::GridMode::Feature,
-            landscaper_model::config::GridMode::Layer => landscaper_segment::GridMode::Layer,
-        },
+        grid: cfg.segmentation.grid,
         compare: cfg.segmentation.compare,
     }
 }

@@ -13,6 +13,7 @@
 mod classes;
 pub mod config;
 mod fields;
+mod labels;
 mod limits;
 mod progress;
 mod region;

@@ -93,26 +93,8 @@ pub struct SegParams {
     pub compare: bool,
 }
 
-/// Where the grids are placed.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum GridMode {
-    /// A local grid per feature (a connected part of a layer), paper §5.1.
-    #[default]
-    Feature,
-    /// One grid per layer, over all its features.
-    Layer,
-}
-
-impl GridMode {
-    /// The other mode.
-    pub fn other(self) -> GridMode {
-        match self {
-            GridMode::Feature => GridMode::Layer,
-            GridMode::Layer => GridMode::Feature,
-        }
-    }
-}
+/// Where the grids are placed: the config's own type.
+pub use landscaper_model::config::GridMode;
 
 impl Default for SegParams {
     /// The paper's printer (MakerGear M2: 200 × 250 mm bed, 5 mm margin) and
