@@ -27,9 +27,7 @@ use landscaper_segment::SegmentOutput;
 const UM: f64 = 1e-3;
 
 /// How much farther in than half the clearance a piece edge may lie (mm):
-/// the polygonised arcs and the shrink that opens a pinch (20 µm). Pieces
-/// split where the offset would part them are measured against their own
-/// outline as segment cut it (see `own_edges`).
+/// the polygonised arcs and the shrink that opens a pinch (20 µm).
 const TOLERANCE_MM: f64 = 0.02;
 
 fn rings(mp: &MultiPolygon<f64>) -> impl Iterator<Item = &geo_types::LineString<f64>> {
@@ -93,14 +91,6 @@ fn crumb_edges(seg: &SegmentOutput, piece: &DesignedPiece, off: f64) -> SegGrid 
     let want = landscaper_design::offset::shrink(&s.area, off / 2.0);
     let gone = want.difference(&piece.footprint);
     SegGrid::new(segs(&MultiPolygon(gone.0.into_iter().filter(|g| g.unsigned_area() > 1e-6).collect())))
-}
-
-/// The outline of a layer piece as segment cut it: its footprint lies half
-/// the clearance inside it everywhere (where a piece was split at a neck,
-/// `segment/src/necks.rs`, its bed wall and neighbours can lie further).
-fn own_edges(seg: &SegmentOutput, piece: &DesignedPiece) -> SegGrid {
-    let Some(s) = seg.segmented.pieces.iter().find(|s| s.code == piece.code) else { return SegGrid::new(Vec::new()) };
-    SegGrid::new(segs(&s.area))
 }
 
 /// Which session files PrusaSlicer slices (each takes 20–80 s, so CI
@@ -211,7 +201,6 @@ fn check_config(cfg: Config, slice: Slice) {
             }
             let slack = UM + piece.pinch_shrink_mm;
             let removed = if li > 0 { crumb_edges(seg, piece, off) } else { SegGrid::new(Vec::new()) };
-            let own = if li > 0 { own_edges(seg, piece) } else { SegGrid::new(Vec::new()) };
             for r in rings(&piece.footprint) {
                 for c in &r.0 {
                     let q = [c.x, c.y];
@@ -228,9 +217,8 @@ fn check_config(cfg: Config, slice: Slice) {
                     let half = off / 2.0;
                     assert!(edge >= half - UM, "{} at {q:?}: {edge} mm inside, not {half}", piece.code);
                     let crumb = removed.distance_within(q, UM, &mut scratch).is_some();
-                    let at_own = own.distance_within(q, half + TOLERANCE_MM + slack, &mut scratch).is_some();
                     assert!(
-                        edge <= half + TOLERANCE_MM + slack || edge == f64::INFINITY || crumb || at_own,
+                        edge <= half + TOLERANCE_MM + slack || edge == f64::INFINITY || crumb,
                         "{} at {q:?}: {edge} mm inside, not {half}",
                         piece.code
                     );

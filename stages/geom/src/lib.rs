@@ -33,7 +33,7 @@ mod segments;
 pub use distance::{point_segment_distance, point_segment_distance2, segment_distance2};
 pub use font::{text_advance, text_outline, text_strokes, text_width};
 pub use hull::{convex_hull, edge_angles, enclosing_circle, min_area_rect_angle, rotated_size};
-pub use offset::{clearance_style, drop_slivers, grow, shrink, SLIVER_MM2};
+pub use offset::{clearance_style, drop_slivers, fill_pinholes, grow, shrink, SLIVER_MM2};
 pub use pole::pole_of_inaccessibility;
 pub use predicates::{cross, orient2d, point_in_multipolygon, point_in_ring};
 pub use rotation::{transform, Rot};

@@ -4,8 +4,8 @@
 //! these same functions, so the two agree to the bit.
 
 use geo::algorithm::buffer::{BufferStyle, LineCap, LineJoin};
-use geo::{Area, Buffer};
-use geo_types::{MultiPolygon, Polygon};
+use geo::{Area, Buffer, Centroid, Contains};
+use geo_types::{LineString, MultiPolygon, Polygon};
 
 /// Polygons smaller than this (mm²) left by an offset are dropped as slivers.
 pub const SLIVER_MM2: f64 = 0.01;
@@ -47,6 +47,37 @@ pub fn grow(mp: &MultiPolygon<f64>, d: f64) -> MultiPolygon<f64> {
         return mp.clone();
     }
     mp.buffer_with_style(clearance_style(d))
+}
+
+/// `mp` without the pinholes boolean operations leave: holes smaller than
+/// [`SLIVER_MM2`] (micrometre triangles where two outlines nearly meet)
+/// that lie inside `within`, the area `mp` was cut from; its own holes
+/// stay. A shrink would grow each into a hole of the full offset's radius,
+/// which no bed has a peg for.
+///
+/// ```
+/// use geo_types::{polygon, MultiPolygon};
+/// let square = polygon![(x: 0.0, y: 0.0), (x: 4.0, y: 0.0), (x: 4.0, y: 4.0), (x: 0.0, y: 4.0)];
+/// let p = polygon!(
+///     exterior: [(x: 0.0, y: 0.0), (x: 4.0, y: 0.0), (x: 4.0, y: 4.0), (x: 0.0, y: 4.0)],
+///     interiors: [
+///         [(x: 1.0, y: 1.0), (x: 1.00001, y: 1.0), (x: 1.0, y: 1.00001)],
+///         [(x: 2.0, y: 2.0), (x: 3.0, y: 2.0), (x: 3.0, y: 3.0)],
+///     ],
+/// );
+/// let filled = landscaper_geom::fill_pinholes(MultiPolygon(vec![p]), &MultiPolygon(vec![square]));
+/// assert_eq!(filled.0[0].interiors().len(), 1); // the 0.5 mm² hole stays
+/// ```
+pub fn fill_pinholes(mp: MultiPolygon<f64>, within: &MultiPolygon<f64>) -> MultiPolygon<f64> {
+    let keep = |h: &LineString<f64>| {
+        let hole = Polygon::new(h.clone(), Vec::new());
+        hole.unsigned_area() >= SLIVER_MM2 || hole.centroid().is_none_or(|c| !within.contains(&c))
+    };
+    let fill = |p: Polygon<f64>| {
+        let (ext, holes) = p.into_inner();
+        Polygon::new(ext, holes.into_iter().filter(keep).collect())
+    };
+    MultiPolygon(mp.0.into_iter().map(fill).collect())
 }
 
 /// The polygons of `mp` of at least [`SLIVER_MM2`], and how many were dropped.

@@ -57,7 +57,7 @@ use landscaper_model::ProgressSink;
 use serde::{Deserialize, Serialize};
 
 /// Format version of [`Segmented`]; bump when the output changes.
-pub const VERSION: u32 = 7;
+pub const VERSION: u32 = 8;
 
 /// Parameters of the stage.
 #[derive(Clone, Debug, Serialize, Deserialize)]

@@ -13,7 +13,7 @@
 
 use geo::{Area, BooleanOps};
 use geo_types::{MultiPolygon, Polygon};
-use landscaper_geom::{drop_slivers, grow, shrink};
+use landscaper_geom::{drop_slivers, fill_pinholes, grow, shrink};
 use landscaper_model::width::{printed_thin, remove_thin, Thinned};
 use rayon::prelude::*;
 
@@ -65,13 +65,20 @@ fn split(area: &MultiPolygon<f64>, width: f64, clearance: f64) -> Option<Vec<Mul
     let mut parts = Vec::with_capacity(isl.len());
     for island in isl {
         let reach = grow(&MultiPolygon(vec![island]), clearance / 2.0 + REACH_MM);
-        let part = area.intersection(&reach).difference(&taken);
+        // (the boolean operations can leave pinholes where the reach nearly
+        // meets the outline: they belong to the part, not to the neck)
+        let part = fill_pinholes(area.intersection(&reach).difference(&taken), area);
         taken = taken.union(&part);
+        // Where the part narrows to a wedge between an earlier part and the
+        // outline, the tip of the wedge prints as nothing: it goes with the
+        // neck, so the bed holds no pocket beside the earlier part.
+        let (open, _) = drop_slivers(shrink(&part, clearance / 2.0));
+        let part = fill_pinholes(part.intersection(&grow(&open, clearance / 2.0 + REACH_MM)), area);
         // Where the reach meets the outline at a sharp angle it can leave a
         // wedge that prints too thin: it goes with the neck, as segment's
         // thin cuts take such wedges from every piece.
         let thin = printed_thin(&part, width, clearance);
-        parts.push(if thin.0.is_empty() { part } else { part.difference(&thin) });
+        parts.push(if thin.0.is_empty() { part } else { fill_pinholes(part.difference(&thin), area) });
     }
     Some(parts)
 }
