@@ -388,7 +388,7 @@ fn write_pieces(cfg: &Config, out: &Path, d: &landscaper_design::Designed) -> Re
                 size_mm: piece.size_mm,
                 triangles: piece.solid.triangles.len(),
                 volume_mm3: piece.volume_mm3,
-                label_mm: piece.label_mm,
+                label_mm: piece.label.as_ref().map(|l| l.height_mm),
                 session: None,
                 problem,
             })

@@ -239,11 +239,108 @@ fn check_config(cfg: Config, slice: Slice) {
         }
     }
     assert_codes(d);
+    if tool("tesseract") {
+        assert_codes_read(&cfg, d);
+        assert_guide_reads(&out, d);
+    }
     check_sessions(&cfg, &report, &out, d, run.output(p.pack).unwrap(), slice);
     if !cfg.pillars.enabled {
         // (the estimate takes the base as solid pieces, and says so)
         assert_estimate(&cfg, &report, opts.cache_dir.as_deref());
     }
+}
+
+/// The engraved codes read as their files are named when tesseract sees a
+/// height image of the piece's bottom (`common::ocr`), all but
+/// [`ENGRAVED_MISREAD`] of them. Images are kept in
+/// `$LANDSCAPER_OCR_DIR` when it is set.
+fn assert_codes_read(cfg: &Config, d: &Designed) {
+    use rayon::prelude::*;
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = std::env::var_os("LANDSCAPER_OCR_DIR").map(PathBuf::from).unwrap_or_else(|| tmp.path().to_path_buf());
+    std::fs::create_dir_all(&dir).unwrap();
+    let alphabet: std::collections::BTreeSet<char> = d.pieces.iter().flat_map(|p| p.code.chars()).collect();
+    let alphabet: String = alphabet.into_iter().collect();
+    let engraved: Vec<(&DesignedPiece, &landscaper_design::Engraving)> =
+        d.pieces.iter().filter_map(|p| Some((p, p.label.as_ref()?))).collect();
+    let misread: Vec<String> = engraved
+        .par_iter()
+        .filter_map(|(piece, e)| {
+            let img = common::ocr::bottom_image(&piece.solid, e, cfg.labels.depth_mm);
+            let path = dir.join(format!("{}.pgm", piece.code));
+            img.write_pgm(&path);
+            let read = common::ocr::read(&path, e.lines.len(), &alphabet);
+            (read != e.lines.concat()).then(|| format!("{} read as {read:?} ({:.1} mm)", piece.code, e.height_mm))
+        })
+        .collect();
+    eprintln!("{} of {} engraved codes read right", engraved.len() - misread.len(), engraved.len());
+    // (Not yet all: tesseract reads andorra 1:50000's F41 as `F4`.)
+    assert!(
+        misread.len() as f64 <= ENGRAVED_MISREAD * engraved.len() as f64,
+        "{} of {} codes misread: {misread:#?}",
+        misread.len(),
+        engraved.len()
+    );
+}
+
+/// At most this fraction of the engraved codes may be misread.
+const ENGRAVED_MISREAD: f64 = 0.02;
+
+/// At most this fraction of the codes drawn in the guide may be misread.
+const GUIDE_MISREAD: f64 = 0.2;
+
+/// The codes drawn in the assembly guide's PNG read as their files are
+/// named (tesseract, on the black pixels around where the SVG puts each),
+/// all but [`GUIDE_MISREAD`] of them.
+fn assert_guide_reads(out: &Path, d: &Designed) {
+    use rayon::prelude::*;
+    let svg = std::fs::read_to_string(out.join("assembly.svg")).unwrap();
+    let file = std::io::BufReader::new(std::fs::File::open(out.join("assembly.png")).unwrap());
+    let mut reader = png::Decoder::new(file).read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let (w, ch) = (info.width as usize, info.color_type.samples());
+    let grey: Vec<u8> = buf[..info.buffer_size()]
+        .chunks(ch)
+        .map(|p| p[..3.min(ch)].iter().map(|&v| v as u32).max().unwrap() as u8)
+        .collect();
+    let view: Vec<f64> = svg
+        .split("viewBox=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap()
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let scale = w as f64 / view[2];
+    let codes: std::collections::BTreeSet<&str> = d.pieces.iter().map(|p| p.code.as_str()).collect();
+    let alphabet: String =
+        codes.iter().flat_map(|c| c.chars()).collect::<std::collections::BTreeSet<char>>().into_iter().collect();
+    let drawn = common::ocr::drawn_texts(&svg, scale, |t| codes.contains(t));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = std::env::var_os("LANDSCAPER_OCR_DIR").map(PathBuf::from).unwrap_or_else(|| tmp.path().to_path_buf());
+    std::fs::create_dir_all(&dir).unwrap();
+    let misread: Vec<String> = drawn
+        .par_iter()
+        .enumerate()
+        .filter_map(|(i, t)| {
+            let path = dir.join(format!("guide-{}-{i}-{}.pgm", d.pieces.len(), t.text));
+            common::ocr::guide_crop(&grey, w, t).write_pgm(&path);
+            let read = common::ocr::read(&path, 1, &alphabet);
+            (read != t.text).then(|| format!("{} read as {read:?} ({:.1} px)", t.text, t.size_px))
+        })
+        .collect();
+    eprintln!("{} of {} codes in the guide read right", drawn.len() - misread.len(), drawn.len());
+    // (Not yet all: tesseract drops a trailing `1` of the thin-stroked guide
+    // letters now and then, as in `F1`, 4 of 32 on andorra and the demo.)
+    assert!(
+        misread.len() as f64 <= GUIDE_MISREAD * drawn.len() as f64,
+        "{} of {} codes in the guide misread: {misread:#?}",
+        misread.len(),
+        drawn.len()
+    );
 }
 
 /// At least 90 % of the layer pieces whose footprint holds an 8 mm circle
@@ -254,8 +351,8 @@ fn assert_codes(d: &Designed) {
     };
     let big: Vec<&DesignedPiece> =
         d.pieces.iter().filter(|p| p.layer != "base" && p.kind == PieceKind::Solid && room(p) >= 4.0).collect();
-    let coded = big.iter().filter(|p| p.label_mm.is_some()).count();
-    let missing: Vec<&str> = big.iter().filter(|p| p.label_mm.is_none()).map(|p| p.code.as_str()).collect();
+    let coded = big.iter().filter(|p| p.label.is_some()).count();
+    let missing: Vec<&str> = big.iter().filter(|p| p.label.is_none()).map(|p| p.code.as_str()).collect();
     eprintln!("codes on {coded} of {} layer pieces holding an 8 mm circle; without: {missing:?}", big.len());
     assert!(coded * 10 >= big.len() * 9, "codes on {coded} of {}: {missing:?}", big.len());
 }

@@ -43,8 +43,8 @@ pub use kernel::{
 pub use shell::PillarParams;
 pub use stage::{design, VERSION};
 pub use types::{
-    DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, Lying, PieceKind, Replaced, SkippedPiece,
-    PILLAR_LAYER,
+    DesignParams, DesignSummary, Designed, DesignedPiece, Engraving, LayerStyle, Lying, PieceKind, Replaced,
+    SkippedPiece, PILLAR_LAYER,
 };
 
 /// Why a solid could not be built.

@@ -204,7 +204,7 @@ pub(crate) fn build(ctx: &Ctx, piece: &Piece, footprint: &MultiPolygon<f64>) -> 
         volume_mm3: r.volume_mm3,
         footprint: MultiPolygon(ex.islands),
         pinch_shrink_mm: ex.shrunk_mm,
-        label_mm: placed.filter(|_| ex.cut_label).map(|l| l.height_mm),
+        label: placed.filter(|_| ex.cut_label).map(|l| l.engraving()),
         kind: PieceKind::Solid,
         replaces: None,
         lying: None,
@@ -249,7 +249,7 @@ fn shell_of(ctx: &Ctx, d: &DesignedPiece, too_tall: bool) -> Result<Built, (bool
             ),
         })
         .collect();
-    if pieces[0].label_mm.is_none() && p.labels.is_some() {
+    if pieces[0].label.is_none() && p.labels.is_some() {
         not_engraved.push(SkippedPiece {
             code: d.code.clone(),
             reason: "no room for the code between the pillar sockets under the shell".into(),
@@ -333,7 +333,7 @@ fn shelled(
 ) -> Result<Vec<DesignedPiece>, (bool, String)> {
     let mut shell = Solid { vertices: Vec::new(), triangles: Vec::new() };
     let mut feet = Vec::new();
-    let mut label_mm = None;
+    let mut engraved = None;
     // The code goes under the largest island.
     let big = largest(&d.footprint);
     for (i, poly) in d.footprint.0.iter().enumerate() {
@@ -341,7 +341,7 @@ fn shelled(
         let n = d.footprint.0.len();
         let (s, h) = crate::shell::build(poly, job, label)
             .map_err(|(low, why)| (low, if n > 1 { format!("island {} of {n}: {why}", i + 1) } else { why }))?;
-        label_mm = label_mm.or(h);
+        engraved = engraved.or(h);
         append(&mut shell, s.shell);
         feet.extend(s.pillars);
     }
@@ -356,7 +356,7 @@ fn shelled(
         volume_mm3: r.volume_mm3,
         kind: PieceKind::Shell,
         replaces: Some(Replaced { volume_mm3: d.volume_mm3, measures: measure(&d.solid) }),
-        label_mm,
+        label: engraved,
         lying: None,
         ..d.clone()
     }];
@@ -377,7 +377,7 @@ fn shelled(
             solid,
             footprint: MultiPolygon(vec![foot]),
             pinch_shrink_mm: 0.0,
-            label_mm: None,
+            label: None,
             kind: PieceKind::Pillar,
             replaces: None,
         });

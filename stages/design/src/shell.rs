@@ -181,7 +181,7 @@ pub(crate) fn build(
     poly: &Polygon<f64>,
     job: &ShellJob,
     label: Option<(&str, &LabelParams)>,
-) -> Result<(Shelled, Option<f64>), (bool, String)> {
+) -> Result<(Shelled, Option<crate::Engraving>), (bool, String)> {
     let p = job.params;
     // (never thinner than anything may be)
     let under_mm = job.max_indent_mm + p.shell_mm.max(job.min_thickness_mm);
@@ -247,7 +247,7 @@ fn shell_with_code(
     centres: &[[f64; 2]],
     half: f64,
     label: Option<(&str, &LabelParams)>,
-) -> Result<(Solid, f64, Option<f64>), (bool, String)> {
+) -> Result<(Solid, f64, Option<crate::Engraving>), (bool, String)> {
     // The code goes between the sockets: place it in the footprint with them
     // as holes (half the margin round each, so no two holes overlap). The
     // plate grows the letters by at most half the label margin (√2 of that
@@ -289,7 +289,7 @@ fn shell_with_code(
         built = shell_with(&bosses);
     }
     let (shell, lo) = built?;
-    Ok((shell, lo, code.map(|(_, l, _)| l.height_mm)))
+    Ok((shell, lo, code.map(|(_, l, _)| l.engraving())))
 }
 
 /// The pillars at `centres`: square prisms from the table up to the

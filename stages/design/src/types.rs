@@ -104,6 +104,21 @@ pub struct Replaced {
     pub measures: Measures,
 }
 
+/// Where and how a piece's code is engraved into its bottom.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Engraving {
+    /// Letter height (mm).
+    pub height_mm: f64,
+    /// Stroke width (mm).
+    pub stroke_mm: f64,
+    /// The lines the code is written on (one or two).
+    pub lines: Vec<String>,
+    /// The centre of the letters (model mm).
+    pub centre: [f64; 2],
+    /// Their direction (degrees, counter-clockwise, as read from below).
+    pub angle_deg: f64,
+}
+
 /// One printable piece.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DesignedPiece {
@@ -127,8 +142,8 @@ pub struct DesignedPiece {
     /// was shrunk so that a point where its boundary touched itself opens
     /// (0 for almost every piece; at most 0.04 mm).
     pub pinch_shrink_mm: f64,
-    /// The height (mm) of the code's letters engraved into the bottom, if it is.
-    pub label_mm: Option<f64>,
+    /// The code as it is engraved into the bottom, if it is.
+    pub label: Option<Engraving>,
     /// Solid, shell or pillar.
     pub kind: PieceKind,
     /// For a shell: the solid base piece it and its pillars replace.

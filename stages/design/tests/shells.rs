@@ -59,7 +59,7 @@ fn tall_base_pieces_become_shells_on_pillars_that_fit_their_sockets() {
         let pillars: Vec<&DesignedPiece> =
             d.pieces.iter().filter(|q| q.code.starts_with(&format!("{}-P", shell.code))).collect();
         assert!(pillars.len() >= 3, "{}: {} pillars", shell.code, pillars.len());
-        assert!(shell.label_mm.is_some(), "{}: its code is on a plate under it", shell.code);
+        assert!(shell.label.is_some(), "{}: its code is on a plate under it", shell.code);
         let replaced = shell.replaces.expect("a shell says what it replaces");
         before += replaced.volume_mm3;
         after += shell.volume_mm3;

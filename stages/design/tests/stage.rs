@@ -429,7 +429,7 @@ fn codes_are_engraved_into_the_bottoms_and_take_their_volume() {
     for (a, b) in d.pieces.iter().zip(&plain.pieces) {
         assert_eq!(a.code, b.code);
         landscaper_design::check(&a.solid).is_printable([1000.0; 3]).unwrap_or_else(|e| panic!("{}: {e}", a.code));
-        let Some(h) = a.label_mm else {
+        let Some(h) = a.label.as_ref().map(|l| l.height_mm) else {
             assert_eq!(a.volume_mm3, b.volume_mm3, "{}: no code, same solid", a.code);
             assert!(d.summary.not_engraved.iter().any(|n| n.code == a.code), "{}: says why", a.code);
             continue;
@@ -446,10 +446,7 @@ fn codes_are_engraved_into_the_bottoms_and_take_their_volume() {
         assert_eq!(a.size_mm[2], b.size_mm[2], "{}", a.code);
     }
     let bases = d.pieces.iter().filter(|p| p.layer == "base").count();
-    assert!(
-        d.pieces.iter().filter(|p| p.layer == "base").all(|p| p.label_mm.is_some()),
-        "every base piece has its code"
-    );
+    assert!(d.pieces.iter().filter(|p| p.layer == "base").all(|p| p.label.is_some()), "every base piece has its code");
     assert!(engraved > bases, "{engraved} pieces engraved, {bases} of them base pieces");
 }
 

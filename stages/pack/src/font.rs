@@ -5,7 +5,12 @@
 use std::fmt::Write as _;
 
 /// The cap height of the stroke font as a fraction of the SVG font size.
-const CAP_HEIGHT: f64 = 0.7;
+pub(crate) const CAP_HEIGHT: f64 = 0.7;
+/// The stroke width of the letters and of the white halo under them, as
+/// fractions of the SVG font size.
+const STROKE: f64 = 0.12;
+/// See [`STROKE`].
+const HALO: f64 = 0.25;
 
 /// The path `d` of `s` in the stroke font ([`landscaper_geom::text_strokes`],
 /// the font the codes are engraved in), `size` the em size, left end of the
@@ -77,11 +82,13 @@ pub(crate) fn text_to_paths(svg: &str) -> String {
         let (d, _) = layout(&content, size, x, y);
         let fill = attr(tag, "fill").unwrap_or("black");
         if !d.is_empty() {
-            let _ = write!(
-                out,
-                r#"<path d="{d}" fill="none" stroke="{fill}" stroke-width="{:.3}" stroke-linecap="round" stroke-linejoin="round"/>"#,
-                size * 0.09
-            );
+            // On a white halo, so the letters read on any piece's colour.
+            for (colour, w) in [("white", HALO * size), (fill, STROKE * size)] {
+                let _ = write!(
+                    out,
+                    r#"<path d="{d}" fill="none" stroke="{colour}" stroke-width="{w:.3}" stroke-linecap="round" stroke-linejoin="round"/>"#,
+                );
+            }
         }
         rest = &after[ce + "</text>".len()..];
     }

@@ -33,7 +33,7 @@ pub mod verify;
 
 pub use files::{session_3mf, session_solids, session_stl};
 pub use params::PackParams;
-pub use png::{assembly_png, svg_png, ASSEMBLY_PX};
+pub use png::{assembly_png, svg_png, ASSEMBLY_MAX_PX, ASSEMBLY_PX, MIN_CAP_PX};
 pub use preview::{preview_png, PREVIEW_PX};
 pub use stage::{pack, VERSION};
 pub use svg::{assembly_svg, sessions_svg};

@@ -23,8 +23,37 @@ pub fn svg_png(svg: &str, max_px: u32) -> Result<Vec<u8>, PackError> {
     pixmap.encode_png().map_err(|e| PackError::Render(e.to_string()))
 }
 
+/// The smallest cap height (pixels) of any text in [`assembly_png`]: codes
+/// drawn this tall read by eye and by OCR.
+pub const MIN_CAP_PX: f64 = 10.0;
+
+/// The longest side (pixels) [`assembly_png`] grows to for its smallest text.
+pub const ASSEMBLY_MAX_PX: u32 = 12000;
+
 /// The assembly guide ([`crate::svg::assembly_svg`]) as a PNG, its longer
-/// side [`ASSEMBLY_PX`] pixels; the codes and legend drawn in the stroke font.
+/// side [`ASSEMBLY_PX`] pixels, or more (up to [`ASSEMBLY_MAX_PX`]) where
+/// its smallest text would be under [`MIN_CAP_PX`] tall; the codes and
+/// legend drawn in the stroke font.
 pub fn assembly_png(svg: &str) -> Result<Vec<u8>, PackError> {
-    svg_png(svg, ASSEMBLY_PX)
+    svg_png(svg, legible_px(svg).clamp(ASSEMBLY_PX, ASSEMBLY_MAX_PX))
+}
+
+/// The longer side (pixels) at which the smallest `font-size` in `svg` has
+/// a cap height of [`MIN_CAP_PX`] (0 if it has no viewBox or no text).
+fn legible_px(svg: &str) -> u32 {
+    let attr = |from: &str, name: &str| -> Option<String> {
+        let at = from.find(&format!("{name}=\""))? + name.len() + 2;
+        Some(from[at..].split('"').next()?.to_string())
+    };
+    let Some(view) = attr(svg, "viewBox") else { return 0 };
+    let longest = view.split_whitespace().skip(2).filter_map(|v| v.parse::<f64>().ok()).fold(0.0, f64::max);
+    let smallest = svg
+        .split("<text ")
+        .skip(1)
+        .filter_map(|t| attr(t.split('>').next()?, "font-size")?.parse::<f64>().ok())
+        .fold(f64::INFINITY, f64::min);
+    if !smallest.is_finite() || smallest <= 0.0 {
+        return 0;
+    }
+    (longest * MIN_CAP_PX / (smallest * crate::font::CAP_HEIGHT)).ceil() as u32
 }

@@ -126,10 +126,17 @@ fn assembly_png_renders() {
     let (d, packed, _) = sample();
     let png = assembly_png(&assembly_svg(&d, &packed)).expect("png");
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-    // Width and height from the IHDR chunk: the longer side is the promised size.
-    let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
-    let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
-    assert_eq!(w.max(h), landscaper_pack::ASSEMBLY_PX);
+    // Width and height from the IHDR chunk: the longer side is the promised
+    // size, or more where the smallest text would be under MIN_CAP_PX.
+    let size = |png: &[u8]| {
+        let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
+        let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
+        w.max(h)
+    };
+    assert_eq!(size(&png), landscaper_pack::ASSEMBLY_PX);
+    // A 1000-unit guide whose smallest text is 2 units: 1000 × 10 / (2 × 0.7) px.
+    let tiny = r#"<svg xmlns="http://www.w3.org/2000/svg" width="1000" height="500" viewBox="0 0 1000 500"><text x="10" y="10" font-size="2">B-C1R1</text><text x="10" y="30" font-size="20">Step</text></svg>"#;
+    assert_eq!(size(&assembly_png(tiny).unwrap()), 7143);
     assert!(assembly_png("not svg").is_err());
 }
 

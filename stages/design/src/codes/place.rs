@@ -83,6 +83,19 @@ pub struct Label {
     pub angle_deg: f64,
 }
 
+impl Label {
+    /// What the pieces record of it: all but the letters' outlines.
+    pub fn engraving(&self) -> crate::Engraving {
+        crate::Engraving {
+            height_mm: self.height_mm,
+            stroke_mm: self.stroke_mm,
+            lines: self.lines.clone(),
+            centre: self.centre,
+            angle_deg: self.angle_deg,
+        }
+    }
+}
+
 /// Baseline to baseline of two lines, in letter heights.
 const LINE_STEP: f64 = 1.5;
 

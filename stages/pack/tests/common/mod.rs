@@ -87,7 +87,7 @@ pub fn piece(
         volume_mm3: r.volume_mm3,
         footprint: MultiPolygon(polys),
         pinch_shrink_mm: 0.0,
-        label_mm: None,
+        label: None,
         kind: landscaper_design::PieceKind::Solid,
         replaces: None,
         lying: None,
