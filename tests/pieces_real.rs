@@ -256,11 +256,8 @@ fn check_config(cfg: Config, slice: Slice) {
 /// `$LANDSCAPER_OCR_DIR` when it is set.
 fn assert_codes_read(cfg: &Config, d: &Designed) {
     use rayon::prelude::*;
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = std::env::var_os("LANDSCAPER_OCR_DIR").map(PathBuf::from).unwrap_or_else(|| tmp.path().to_path_buf());
-    std::fs::create_dir_all(&dir).unwrap();
-    let alphabet: std::collections::BTreeSet<char> = d.pieces.iter().flat_map(|p| p.code.chars()).collect();
-    let alphabet: String = alphabet.into_iter().collect();
+    let (_tmp, dir) = ocr_dir();
+    let alphabet = code_alphabet(d);
     let engraved: Vec<(&DesignedPiece, &landscaper_design::Engraving)> =
         d.pieces.iter().filter_map(|p| Some((p, p.label.as_ref()?))).collect();
     let misread: Vec<String> = engraved
@@ -273,14 +270,28 @@ fn assert_codes_read(cfg: &Config, d: &Designed) {
             (read != e.lines.concat()).then(|| format!("{} read as {read:?} ({:.1} mm)", piece.code, e.height_mm))
         })
         .collect();
-    eprintln!("{} of {} engraved codes read right", engraved.len() - misread.len(), engraved.len());
     // (Not yet all: tesseract reads andorra 1:50000's F41 as `F4`.)
-    assert!(
-        misread.len() as f64 <= ENGRAVED_MISREAD * engraved.len() as f64,
-        "{} of {} codes misread: {misread:#?}",
-        misread.len(),
-        engraved.len()
-    );
+    assert_read("engraved codes", engraved.len(), &misread, ENGRAVED_MISREAD);
+}
+
+/// Where the OCR images go: `$LANDSCAPER_OCR_DIR` when it is set (to look
+/// at them), else a temporary folder (held by the first value).
+fn ocr_dir() -> (tempfile::TempDir, PathBuf) {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = std::env::var_os("LANDSCAPER_OCR_DIR").map(PathBuf::from).unwrap_or_else(|| tmp.path().to_path_buf());
+    std::fs::create_dir_all(&dir).unwrap();
+    (tmp, dir)
+}
+
+/// The characters the codes of `d` are made of.
+fn code_alphabet(d: &Designed) -> String {
+    d.pieces.iter().flat_map(|p| p.code.chars()).collect::<std::collections::BTreeSet<char>>().into_iter().collect()
+}
+
+/// At most `max` of the `n` codes of `what` were `misread`.
+fn assert_read(what: &str, n: usize, misread: &[String], max: f64) {
+    eprintln!("{} of {n} {what} read right", n - misread.len());
+    assert!(misread.len() as f64 <= max * n as f64, "{} of {n} {what} misread: {misread:#?}", misread.len());
 }
 
 /// At most this fraction of the engraved codes may be misread.
@@ -316,12 +327,9 @@ fn assert_guide_reads(out: &Path, d: &Designed) {
         .collect();
     let scale = w as f64 / view[2];
     let codes: std::collections::BTreeSet<&str> = d.pieces.iter().map(|p| p.code.as_str()).collect();
-    let alphabet: String =
-        codes.iter().flat_map(|c| c.chars()).collect::<std::collections::BTreeSet<char>>().into_iter().collect();
+    let alphabet = code_alphabet(d);
     let drawn = common::ocr::drawn_texts(&svg, scale, |t| codes.contains(t));
-    let tmp = tempfile::tempdir().unwrap();
-    let dir = std::env::var_os("LANDSCAPER_OCR_DIR").map(PathBuf::from).unwrap_or_else(|| tmp.path().to_path_buf());
-    std::fs::create_dir_all(&dir).unwrap();
+    let (_tmp, dir) = ocr_dir();
     let misread: Vec<String> = drawn
         .par_iter()
         .enumerate()
@@ -332,15 +340,9 @@ fn assert_guide_reads(out: &Path, d: &Designed) {
             (read != t.text).then(|| format!("{} read as {read:?} ({:.1} px)", t.text, t.size_px))
         })
         .collect();
-    eprintln!("{} of {} codes in the guide read right", drawn.len() - misread.len(), drawn.len());
     // (Not yet all: tesseract drops a trailing `1` of the guide's letters now
     // and then, as in `F1`: 3 of 20 on andorra, 5 of 25 at 1:50000.)
-    assert!(
-        misread.len() as f64 <= GUIDE_MISREAD * drawn.len() as f64,
-        "{} of {} codes in the guide misread: {misread:#?}",
-        misread.len(),
-        drawn.len()
-    );
+    assert_read("codes in the guide", drawn.len(), &misread, GUIDE_MISREAD);
 }
 
 /// At least 90 % of the layer pieces whose footprint holds an 8 mm circle

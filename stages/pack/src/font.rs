@@ -39,7 +39,8 @@ fn caption(text: &str) -> String {
     }
 }
 
-fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
+/// The value of attribute `name` in the tag `tag`.
+pub(crate) fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
     let key = format!(" {name}=\"");
     let i = tag.find(&key)? + key.len();
     let j = tag[i..].find('"')?;

@@ -41,14 +41,11 @@ pub fn assembly_png(svg: &str) -> Result<Vec<u8>, PackError> {
 /// The longer side (pixels) at which the smallest `font-size` in `svg` has
 /// a cap height of [`MIN_CAP_PX`] (0 if it has no viewBox or no text).
 fn legible_px(svg: &str) -> u32 {
-    let attr = |from: &str, name: &str| -> Option<String> {
-        let at = from.find(&format!("{name}=\""))? + name.len() + 2;
-        Some(from[at..].split('"').next()?.to_string())
-    };
+    use crate::font::attr;
     let Some(view) = attr(svg, "viewBox") else { return 0 };
     let longest = view.split_whitespace().skip(2).filter_map(|v| v.parse::<f64>().ok()).fold(0.0, f64::max);
     let smallest = svg
-        .split("<text ")
+        .split("<text")
         .skip(1)
         .filter_map(|t| attr(t.split('>').next()?, "font-size")?.parse::<f64>().ok())
         .fold(f64::INFINITY, f64::min);
