@@ -66,6 +66,8 @@ fn main() {
         min_thickness_mm: 0.5,
         labels: Some(landscaper_design::LabelParams::default()),
         pillars: landscaper_design::PillarParams::default(),
+        title: None,
+        min_bed_wall_mm: 1.2,
     };
     let t1 = Instant::now();
     let d = design(&t, &tri, &seg, &p, &NoProgress).unwrap();

@@ -53,7 +53,7 @@ fn write(dir: &str, d: &Designed, packed: &landscaper_pack::Packed, p: &PackPara
     let files = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let sessions = landscaper_pack::sessions_svg(packed, p);
-    let assembly = landscaper_pack::assembly_svg(d, packed);
+    let assembly = landscaper_pack::assembly_svg(d, packed, &[]);
     let svgs = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let png = landscaper_pack::assembly_png(&assembly).expect("png");

@@ -226,6 +226,9 @@ pub fn build(cfg: &Config, opts: &BuildOptions) -> Result<(Report, PathBuf), Err
             print_minutes: sm.print_minutes,
             shells: sm.shells.clone(),
         },
+        materials: sm.per_material.clone(),
+        max_session_hours: cfg.pack.max_session_hours,
+        long_pieces: sm.long_pieces.clone(),
     };
     let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Internal(e.to_string()))?;
     write("report.json", json.as_bytes())?;
@@ -295,10 +298,47 @@ fn write_out(out: &Path, rel: &str, bytes: &[u8]) -> Result<(), Error> {
     })
 }
 
+/// The data's attribution, for the guide: OpenStreetMap's (the ODbL asks
+/// for it on every map made from its data) and the DEM's source.
+pub fn credits(cfg: &Config) -> Vec<String> {
+    let dem = landscaper_model::title::lines_for(cfg).pop().unwrap_or_default();
+    vec![format!("Map data {} (ODbL, openstreetmap.org/copyright). {dem}.", landscaper_model::title::OSM_ATTRIBUTION)]
+}
+
 /// Writes the print sessions (`OUT/sessions/<nn>-<material>.3mf` and `.stl`),
 /// `OUT/sessions.svg`, `OUT/assembly.svg` and `OUT/assembly.png`, and returns
 /// the sessions' report entries.
 fn write_sessions(
+    cfg: &Config,
+    out: &Path,
+    d: &landscaper_design::Designed,
+    packed: &landscaper_pack::Packed,
+) -> Result<Vec<crate::report::SessionRecord>, Error> {
+    let records = write_session_files(cfg, out, d, packed)?;
+    let write = |rel: &str, bytes: &[u8]| write_out(out, rel, bytes);
+    let assembly = landscaper_pack::assembly_svg(d, packed, &credits(cfg));
+    write("assembly.svg", assembly.as_bytes())?;
+    let t = std::time::Instant::now();
+    let png = landscaper_pack::assembly_png(&assembly).map_err(|e| Error::Internal(e.to_string()))?;
+    write("assembly.png", &png)?;
+    tracing::debug!(seconds = t.elapsed().as_secs_f64(), "wrote assembly.png");
+    let t = std::time::Instant::now();
+    let broken: std::collections::BTreeSet<&str> = d.summary.not_manifold.iter().map(|s| s.code.as_str()).collect();
+    let written: Vec<&landscaper_design::DesignedPiece> =
+        d.pieces.iter().filter(|p| !broken.contains(p.code.as_str())).collect();
+    if !written.is_empty() {
+        let preview = landscaper_pack::preview_png(&written, landscaper_pack::PREVIEW_PX)
+            .map_err(|e| Error::Internal(e.to_string()))?;
+        write("preview.png", &preview)?;
+        tracing::debug!(seconds = t.elapsed().as_secs_f64(), "wrote preview.png");
+    }
+    Ok(records)
+}
+
+/// Writes the session files (`OUT/sessions/<nn>-<material>.3mf`, and `.stl`
+/// as the config's formats say) and `OUT/sessions.svg`, removes session
+/// files of earlier builds, and returns the sessions' report entries.
+pub fn write_session_files(
     cfg: &Config,
     out: &Path,
     d: &landscaper_design::Designed,
@@ -337,22 +377,6 @@ fn write_sessions(
     let records: Vec<crate::report::SessionRecord> = written.into_iter().map(|(_, r)| r).collect();
     remove_stale(&out.join("sessions"), &[".3mf", ".stl"], &keep);
     write("sessions.svg", landscaper_pack::sessions_svg(packed, &params).as_bytes())?;
-    let assembly = landscaper_pack::assembly_svg(d, packed);
-    write("assembly.svg", assembly.as_bytes())?;
-    let t = std::time::Instant::now();
-    let png = landscaper_pack::assembly_png(&assembly).map_err(|e| Error::Internal(e.to_string()))?;
-    write("assembly.png", &png)?;
-    tracing::debug!(seconds = t.elapsed().as_secs_f64(), "wrote assembly.png");
-    let t = std::time::Instant::now();
-    let broken: std::collections::BTreeSet<&str> = d.summary.not_manifold.iter().map(|s| s.code.as_str()).collect();
-    let written: Vec<&landscaper_design::DesignedPiece> =
-        d.pieces.iter().filter(|p| !broken.contains(p.code.as_str())).collect();
-    if !written.is_empty() {
-        let preview = landscaper_pack::preview_png(&written, landscaper_pack::PREVIEW_PX)
-            .map_err(|e| Error::Internal(e.to_string()))?;
-        write("preview.png", &preview)?;
-        tracing::debug!(seconds = t.elapsed().as_secs_f64(), "wrote preview.png");
-    }
     Ok(records)
 }
 

@@ -25,9 +25,9 @@
 //! operations that IEEE 754 defines exactly.
 
 mod map;
-mod osm;
+pub(crate) mod osm;
 mod terrain;
-mod tiff;
+pub(crate) mod tiff;
 
 use std::path::{Path, PathBuf};
 

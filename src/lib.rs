@@ -5,10 +5,12 @@
 //! * [`dag`] runs a DAG against the content-addressed cache (`cache/`);
 //! * [`build`](mod@build) is what `landscaper build` does: run, then write the outputs;
 //! * [`debug`] writes `--debug-geojson` files;
+//! * [`reprint`](mod@reprint) packs some pieces of a finished build anew, from the cache;
 //! * [`report`] writes `report.json` and the terminal table;
 //! * [`progress`] draws progress bars;
 //! * [`slice`](mod@slice) compares a build's estimates with PrusaSlicer's.
 pub mod build;
+pub mod coupon;
 pub mod dag;
 pub mod debug;
 pub mod demo;
@@ -17,6 +19,7 @@ pub mod pipeline;
 pub mod plan;
 pub mod progress;
 pub mod report;
+pub mod reprint;
 pub mod slice;
 
 pub use build::{build, BuildOptions, Error};

@@ -50,6 +50,35 @@ enum Cmd {
         #[command(flatten)]
         cache: CacheOpts,
     },
+    /// Build a fit-test coupon to print before a model: beds at five
+    /// clearances around the config's `fit_offset_mm` and a path at its
+    /// narrowest; OUT/coupon.txt says how to read it.
+    Coupon {
+        /// The model config whose printer, clearance, base, labels, print
+        /// settings and layer styles the coupon takes (default: the defaults).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Output directory (default out/coupon).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        cache: CacheOpts,
+    },
+    /// Pack some pieces of a finished build into new session files
+    /// (OUT/reprint/), from the cache: for a failed print or a broken piece.
+    Reprint {
+        /// The model config (JSON) the build used.
+        config: PathBuf,
+        /// The codes of the pieces to print again (as their files are named).
+        #[arg(required = true)]
+        codes: Vec<String>,
+        /// The build's output directory (default: as the build's).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The cache directory the build used.
+        #[arg(long)]
+        cache_dir: Option<PathBuf>,
+    },
     /// Validate a config and read its inputs as a build would (the first stage, cached for the build), without building.
     Check {
         /// The model config (JSON).
@@ -136,7 +165,17 @@ fn finish(report: &landscaper::report::Report, allow_incomplete: bool) -> Result
         }
         Some(e) => Err(e),
         None => Ok(()),
+    }?;
+    if !report.long_pieces.is_empty() {
+        eprintln!(
+            "note: {} take(s) longer than pack.max_session_hours ({} h) alone: each is a session of its own \
+             (shells on pillars, `pillars.enabled`, print tall base pieces faster; a smaller printer.bed cuts \
+             smaller pieces)",
+            report.long_pieces.join(", "),
+            report.max_session_hours
+        );
     }
+    Ok(())
 }
 
 fn init_logging(verbose: u8, quiet: bool) {
@@ -177,7 +216,9 @@ fn run(cli: Cli) -> Result<(), Error> {
             }
             finish(&report, allow_incomplete)
         }
+        Cmd::Reprint { config, codes, out, cache_dir } => reprint(&config, &codes, out, cache_dir, cli.quiet),
         Cmd::Demo { out, cache } => demo(out, cache, cli.quiet),
+        Cmd::Coupon { config, out, cache } => coupon(config.as_deref(), out, cache, cli.quiet),
         Cmd::Check { config, cache } => check(&config, cache, cli.quiet),
         Cmd::Slice { config, out } => {
             let cfg = Config::load(&config)?;
@@ -199,6 +240,30 @@ fn run(cli: Cli) -> Result<(), Error> {
     }
 }
 
+/// `landscaper reprint`: the named pieces of a finished build in new sessions.
+fn reprint(
+    config: &Path,
+    codes: &[String],
+    out: Option<PathBuf>,
+    cache_dir: Option<PathBuf>,
+    quiet: bool,
+) -> Result<(), Error> {
+    let cfg = Config::load(config)?;
+    let out = landscaper::build::out_dir(&cfg, &BuildOptions { out, ..BuildOptions::default() });
+    let (r, dir) = landscaper::reprint::reprint(&cfg, codes, &out, cache_dir.as_deref(), quiet)?;
+    if !quiet {
+        for s in &r.sessions {
+            println!("{}: {} ({:.0} g, {:.1} h)", s.file, s.pieces.join(" "), s.filament_g, s.print_minutes / 60.0);
+        }
+        println!("wrote {}", dir.join("reprint.json").display());
+    }
+    if r.unplaced.is_empty() {
+        return Ok(());
+    }
+    let why: Vec<String> = r.unplaced.iter().map(|u| format!("{} ({})", u.code, u.reason)).collect();
+    Err(Error::Incomplete(format!("{} piece(s) fit no plate: {}", r.unplaced.len(), why.join("; "))))
+}
+
 /// `landscaper demo`: writes the embedded valley's inputs, then builds it.
 fn demo(out: Option<PathBuf>, CacheOpts { cache_dir, no_cache }: CacheOpts, quiet: bool) -> Result<(), Error> {
     let out = out.unwrap_or_else(|| PathBuf::from("out").join("demo"));
@@ -212,6 +277,38 @@ fn demo(out: Option<PathBuf>, CacheOpts { cache_dir, no_cache }: CacheOpts, quie
     if !quiet {
         print!("{}", report.table());
         println!("wrote {} (inputs: {})", out.join("report.json").display(), config.display());
+    }
+    finish(&report, false)
+}
+
+/// `landscaper coupon`: writes the fit test's inputs for the model `config`
+/// describes (or the defaults), builds it and says how to read it.
+fn coupon(config: Option<&Path>, out: Option<PathBuf>, cache: CacheOpts, quiet: bool) -> Result<(), Error> {
+    let source = match config {
+        Some(p) => Config::load(p)?,
+        None => landscaper::coupon::defaults(),
+    };
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join("coupon"));
+    landscaper::build::prepare_out(&out)?;
+    let input = out.join("input");
+    let coupon = landscaper::coupon::write_inputs(&input, &source)
+        .map_err(|e| Error::Internal(format!("{}: cannot write the coupon's inputs: {e}", input.display())))?;
+    let cfg = Config::load(&coupon.config)?;
+    let opts = BuildOptions {
+        out: Some(out),
+        cache_dir: cache.cache_dir,
+        no_cache: cache.no_cache,
+        quiet,
+        ..Default::default()
+    };
+    let (report, out) = landscaper::build(&cfg, &opts)?;
+    let text = landscaper::coupon::guide(&coupon, report.totals.print_minutes);
+    let path = out.join("coupon.txt");
+    landscaper::report::write_atomic(&path, text.as_bytes())
+        .map_err(|e| Error::Internal(format!("{}: cannot write: {e}", path.display())))?;
+    if !quiet {
+        print!("{}\n{text}", report.table());
+        println!("wrote {} (inputs: {})", path.display(), coupon.config.display());
     }
     finish(&report, false)
 }

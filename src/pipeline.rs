@@ -8,7 +8,7 @@
 //! | mark | `priorities` (as class indices), `min_overlap_mm2` | ingest, triangulate |
 //! | segment | `printer.bed`, `printer.margin_mm`, `segmentation`, per class the minimum printed width plus the clearance | ingest, triangulate, mark |
 //! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent, clearance, minimum width; `segmentation.min_printable_volume_mm3`; printer height and bed; `labels`; `pillars` | ingest, triangulate, segment |
-//! | pack | `printer` (bed, margin, height), `pack` (spacing, rotations, estimate) | design |
+//! | pack | `printer` (bed, margin, height), `pack` (spacing, rotations, estimate, session cap, filament margin) | design |
 
 use landscaper_design::{DesignError, DesignParams, Designed, LayerStyle};
 use landscaper_ingest::{IngestError, IngestParams, Ingested};
@@ -55,6 +55,8 @@ pub fn pack_params(cfg: &Config) -> PackParams {
         rotation_step_deg: cfg.pack.rotation_step_deg,
         layer_height_mm: cfg.pack.layer_height_mm,
         infill: cfg.pack.infill,
+        max_session_minutes: cfg.pack.max_session_hours * 60.0,
+        filament_margin: cfg.pack.filament_margin,
         ..PackParams::from_printer(&cfg.printer)
     }
 }
@@ -105,6 +107,7 @@ pub fn design_params(cfg: &Config) -> DesignParams {
         max_height_mm: cfg.printer.max_height_mm,
         bed,
         min_thickness_mm: cfg.printer.nozzle_mm,
+        min_bed_wall_mm: cfg.min_bed_wall_mm,
         labels: cfg.labels.engrave.then_some(landscaper_design::LabelParams {
             depth_mm: cfg.labels.depth_mm,
             stroke_mm: cfg.labels.stroke_mm,
@@ -113,6 +116,13 @@ pub fn design_params(cfg: &Config) -> DesignParams {
             max_height_mm: cfg.labels.max_height_mm,
             margin_mm: cfg.labels.margin_mm,
             min_margin_mm: cfg.labels.min_margin_mm,
+        }),
+        title: cfg.title.enabled.then(|| landscaper_design::TitlePlate {
+            layer: landscaper_model::title::TITLE_CLASS.into(),
+            lines: landscaper_model::title::lines_for(cfg),
+            letter_mm: cfg.title.letter_mm,
+            stroke_mm: cfg.title.stroke_mm(),
+            depth_mm: cfg.labels.depth_mm,
         }),
         pillars: landscaper_design::PillarParams {
             enabled: cfg.pillars.enabled,

@@ -267,7 +267,8 @@ fn sessions(parts: Vec<Part>, p: &PackParams) -> Plan {
         } else {
             // Fitted to the packer on the demo and the examples (1:10000 and 1:50000).
             ((0.74 * area + 0.4 * boxes - 0.05).ceil().max(1.0) as usize).min(parts.len())
-        };
+        }
+        .max(plates_by_time(&parts, p));
         tracing::debug!(material, pieces = parts.len(), plates, boxes, area, "estimated plates");
         // Largest first, one to each plate in turn.
         let mut plate: Vec<Vec<PieceEstimate>> = vec![Vec::new(); plates];
@@ -283,6 +284,15 @@ fn sessions(parts: Vec<Part>, p: &PackParams) -> Plan {
         plan.pieces += parts.len();
     }
     plan
+}
+
+/// The plates the longest session allows at least: one for each piece
+/// longer than it alone, and the time of the others over it.
+fn plates_by_time(parts: &[Part], p: &PackParams) -> usize {
+    let alone: Vec<f64> = parts.iter().map(|q| estimate::session(&[q.estimate], p).2).collect();
+    let long = alone.iter().filter(|&&m| m > p.max_session_minutes).count();
+    let rest: f64 = alone.iter().filter(|&&m| m <= p.max_session_minutes).sum();
+    long + (rest / p.max_session_minutes).ceil() as usize
 }
 
 /// Plates for rectangles of `parts`' bounding boxes, in rows across a bed

@@ -27,6 +27,13 @@ pub struct Report {
     pub removed: Vec<Removed>,
     /// Sums over the sessions.
     pub totals: Totals,
+    /// Per material in the order to print (the base first): its sessions,
+    /// the filament it takes and the filament to buy.
+    pub materials: Vec<landscaper_pack::MaterialCount>,
+    /// The longest session allowed (`pack.max_session_hours`).
+    pub max_session_hours: f64,
+    /// Pieces that alone print longer than that: each is a session of its own.
+    pub long_pieces: Vec<String>,
 }
 
 /// What a layer lost on purpose (not a failure: the build says so and
@@ -153,6 +160,7 @@ impl Report {
             t.filament_g / 1000.0,
             t.print_minutes / 60.0
         ));
+        self.push_materials(&mut s);
         if self.removed.iter().any(|r| !r.is_empty()) {
             s.push_str("left out as too thin or small (report.json has each), or given to a neighbouring layer:\n");
         }
@@ -195,6 +203,32 @@ impl Report {
             "open first: preview.png (the model), assembly.png (where each piece goes), sessions/ (the plates)\n",
         );
         s
+    }
+
+    /// Per material its sessions, filament (to buy) and hours; the pieces
+    /// longer than a session alone.
+    fn push_materials(&self, s: &mut String) {
+        for m in &self.materials {
+            let last = m.first_session + m.sessions.saturating_sub(1);
+            let which = match m.sessions {
+                1 => format!("session {last}"),
+                _ => format!("sessions {}–{last}", m.first_session),
+            };
+            s.push_str(&format!(
+                "  {}: {which}, {:.2} kg (buy {:.1} kg), {:.1} h\n",
+                m.material,
+                m.filament_g / 1000.0,
+                m.buy_kg,
+                m.print_minutes / 60.0
+            ));
+        }
+        if !self.long_pieces.is_empty() {
+            s.push_str(&format!(
+                "longer than {} h alone, each in a session of its own: {}\n",
+                self.max_session_hours,
+                self.long_pieces.join(" ")
+            ));
+        }
     }
 }
 

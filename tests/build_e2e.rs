@@ -129,6 +129,19 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     assert_eq!(std::fs::read_dir(out.join("pieces")).unwrap().count(), pieces.len());
     assert!(out.join("model.3mf").exists());
 
+    // Every session is within the 12 h cap but for a piece alone, and the
+    // report says how much filament to buy per material.
+    let r = report(&out);
+    for s in r["sessions"].as_array().unwrap() {
+        let (minutes, n) = (s["print_minutes"].as_f64().unwrap(), s["pieces"].as_array().unwrap().len());
+        assert!(minutes <= 720.0 + 1e-6 || n == 1, "session over 12 h: {s}");
+    }
+    for m in r["materials"].as_array().unwrap() {
+        let (buy, g) = (m["buy_kg"].as_f64().unwrap(), m["filament_g"].as_f64().unwrap());
+        assert!(buy >= 1.15 * g / 1000.0 && buy <= 1.15 * g / 1000.0 + 0.1 + 1e-9, "{m}");
+    }
+    reprints(&cfg, &out, &cache, &r);
+
     // `stages` shows the key and that it is cached; gc keeps it, clear removes it.
     let o = landscaper(&["stages", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&o.stdout).to_string();
@@ -150,6 +163,64 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("removed 0 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
     let o = landscaper(&["cache", "clear", "--cache-dir", cache.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("removed 6 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
+}
+
+/// A reprint of three codes of the build in `out` (cached in `cache`): new
+/// sessions holding exactly those pieces, nothing rebuilt or cached anew;
+/// an unknown code or an empty cache is an input error.
+fn reprints(cfg: &std::path::Path, out: &std::path::Path, cache: &std::path::Path, r: &serde_json::Value) {
+    let pieces = r["pieces"].as_array().unwrap();
+    let code = |layer: &str, k: usize| {
+        pieces.iter().filter(|p| p["layer"] == layer).nth(k).unwrap()["code"].as_str().unwrap().to_string()
+    };
+    let codes = [code("base", 0), code("base", 1), code("forest", 0)];
+    let blobs = || walkdir(cache).len();
+    let before = blobs();
+    let (c, o, k) = (cfg.to_str().unwrap(), out.to_str().unwrap(), cache.to_str().unwrap());
+    let mut args = vec!["reprint", c];
+    args.extend(codes.iter().map(String::as_str));
+    args.extend(["--out", o, "--cache-dir", k, "-q"]);
+    let run = landscaper(&args);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(blobs(), before, "a reprint stores nothing new");
+    let rp: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("reprint/reprint.json")).unwrap()).unwrap();
+    let mut got: Vec<String> = rp["sessions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|s| {
+            assert!(out.join("reprint").join(s["file"].as_str().unwrap()).is_file(), "{s}");
+            s["pieces"].as_array().unwrap().iter().map(|p| p.as_str().unwrap().to_string()).collect::<Vec<_>>()
+        })
+        .collect();
+    got.sort();
+    let mut want = codes.to_vec();
+    want.sort();
+    assert_eq!(got, want);
+    // two materials: at least two sessions
+    assert!(rp["sessions"].as_array().unwrap().len() >= 2, "{rp}");
+    let bad = landscaper(&["reprint", c, "NOPE-C9R9", "--out", o, "--cache-dir", k]);
+    assert_eq!(bad.status.code(), Some(2), "{}", stderr(&bad));
+    assert!(stderr(&bad).contains("NOPE-C9R9"), "{}", stderr(&bad));
+    let empty = tempfile::tempdir().unwrap();
+    let cold = landscaper(&["reprint", c, &codes[0], "--out", o, "--cache-dir", empty.path().to_str().unwrap()]);
+    assert_eq!(cold.status.code(), Some(2), "{}", stderr(&cold));
+    assert!(stderr(&cold).contains("landscaper build"), "{}", stderr(&cold));
+}
+
+/// Every file under `dir`.
+fn walkdir(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(walkdir(&p));
+        } else {
+            out.push(p);
+        }
+    }
+    out
 }
 
 /// Two DEM halves are read as one terrain. (What the town's data does

@@ -251,8 +251,8 @@ fn check_config(cfg: Config, slice: Slice) {
 }
 
 /// The engraved codes read as their files are named when tesseract sees a
-/// height image of the piece's bottom (`common::ocr`), all but
-/// [`ENGRAVED_MISREAD`] of them. Images are kept in
+/// height image of the piece's bottom (`common::ocr`) with letters 32, 26
+/// or 22 px tall, every one of them. Images are kept in
 /// `$LANDSCAPER_OCR_DIR` when it is set.
 fn assert_codes_read(cfg: &Config, d: &Designed) {
     use rayon::prelude::*;
@@ -264,14 +264,15 @@ fn assert_codes_read(cfg: &Config, d: &Designed) {
         .par_iter()
         .filter_map(|(piece, e)| {
             let img = common::ocr::bottom_image(&piece.solid, e, cfg.labels.depth_mm);
-            let path = dir.join(format!("{}.pgm", piece.code));
-            img.write_pgm(&path);
-            let read = common::ocr::read(&path, e.lines.len(), &alphabet);
-            (read != e.lines.concat()).then(|| format!("{} read as {read:?} ({:.1} mm)", piece.code, e.height_mm))
+            // 32 px letters, then 26 px and 22 px
+            let (mid, small) = (img.scaled(0.8), img.scaled(0.7));
+            let looks = [img, mid, small];
+            let stem = dir.join(format!("{}-{}", cfg.name(), piece.code));
+            let read = common::ocr::reads_in(&looks, &stem, e.lines.len(), &alphabet, &e.lines.concat());
+            read.err().map(|r| format!("{} read as {r:?} ({:.1} mm)", piece.code, e.height_mm))
         })
         .collect();
-    // (Not yet all: tesseract reads andorra 1:50000's F41 as `F4`.)
-    assert_read("engraved codes", engraved.len(), &misread, ENGRAVED_MISREAD);
+    assert_read("engraved codes", engraved.len(), &misread);
 }
 
 /// Where the OCR images go: `$LANDSCAPER_OCR_DIR` when it is set (to look
@@ -288,21 +289,16 @@ fn code_alphabet(d: &Designed) -> String {
     d.pieces.iter().flat_map(|p| p.code.chars()).collect::<std::collections::BTreeSet<char>>().into_iter().collect()
 }
 
-/// At most `max` of the `n` codes of `what` were `misread`.
-fn assert_read(what: &str, n: usize, misread: &[String], max: f64) {
+/// None of the `n` codes of `what` was `misread`.
+fn assert_read(what: &str, n: usize, misread: &[String]) {
     eprintln!("{} of {n} {what} read right", n - misread.len());
-    assert!(misread.len() as f64 <= max * n as f64, "{} of {n} {what} misread: {misread:#?}", misread.len());
+    assert!(misread.is_empty(), "{} of {n} {what} misread: {misread:#?}", misread.len());
 }
 
-/// At most this fraction of the engraved codes may be misread.
-const ENGRAVED_MISREAD: f64 = 0.02;
-
-/// At most this fraction of the codes drawn in the guide may be misread.
-const GUIDE_MISREAD: f64 = 0.25;
-
 /// The codes drawn in the assembly guide's PNG read as their files are
-/// named (tesseract, on the black pixels around where the SVG puts each),
-/// all but [`GUIDE_MISREAD`] of them.
+/// named (tesseract, on the black pixels around where the SVG puts each,
+/// letters 22, 30 or 18 px tall: tesseract reads the guide's "F4" of
+/// andorra as "F" at 22 and 30 px, and right at 18 px), every one of them.
 fn assert_guide_reads(out: &Path, d: &Designed) {
     use rayon::prelude::*;
     let svg = std::fs::read_to_string(out.join("assembly.svg")).unwrap();
@@ -334,15 +330,13 @@ fn assert_guide_reads(out: &Path, d: &Designed) {
         .par_iter()
         .enumerate()
         .filter_map(|(i, t)| {
-            let path = dir.join(format!("guide-{}-{i}-{}.pgm", d.pieces.len(), t.text));
-            common::ocr::guide_crop(&grey, w, t).write_pgm(&path);
-            let read = common::ocr::read(&path, 1, &alphabet);
-            (read != t.text).then(|| format!("{} read as {read:?} ({:.1} px)", t.text, t.size_px))
+            let stem = dir.join(format!("guide-{}-{i}-{}", d.pieces.len(), t.text));
+            let looks = [22.0, 30.0, 18.0].map(|px| common::ocr::guide_crop(&grey, w, t, px));
+            let read = common::ocr::reads_in(&looks, &stem, 1, &alphabet, &t.text);
+            read.err().map(|r| format!("{} read as {r:?} ({:.1} px)", t.text, t.size_px))
         })
         .collect();
-    // (Not yet all: tesseract drops a trailing `1` of the guide's letters now
-    // and then, as in `F1`: 3 of 20 on andorra, 5 of 25 at 1:50000.)
-    assert_read("codes in the guide", drawn.len(), &misread, GUIDE_MISREAD);
+    assert_read("codes in the guide", drawn.len(), &misread);
 }
 
 /// At least 90 % of the layer pieces whose footprint holds an 8 mm circle

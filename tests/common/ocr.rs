@@ -11,6 +11,10 @@ use landscaper_design::{Engraving, Solid};
 /// Pixels per letter height: tesseract reads capitals of 20–40 px best.
 const PX_PER_LETTER: f64 = 32.0;
 
+/// Below this (of 255) a guide pixel is black: the codes are black on a
+/// white halo, the pieces' colours and outlines lighter.
+const BLACK: f64 = 110.0;
+
 /// A grey image, row-major, top row first.
 pub struct Grey {
     pub w: usize,
@@ -200,24 +204,69 @@ pub fn drawn_texts(svg: &str, px_per_unit: f64, wanted: impl Fn(&str) -> bool) -
 }
 
 /// The pixels around `d` in the guide's image (`w` wide, each pixel its
-/// brightest channel), black where they are black (the codes are; the
-/// pieces' colours and outlines are lighter, the codes on a white halo),
-/// scaled up so the letters are about 32 px tall, on a white border.
-pub fn guide_crop(grey: &[u8], w: usize, d: &Drawn) -> Grey {
+/// brightest channel), resampled so the letters are `px_per_letter` tall
+/// and thresholded at [`BLACK`] (the codes are black on a white halo; the
+/// pieces' colours and outlines are lighter), on a white border.
+pub fn guide_crop(grey: &[u8], w: usize, d: &Drawn, px_per_letter: f64) -> Grey {
     let h = grey.len() / w;
     let cap = 0.7 * d.size_px;
-    let half = [d.text.chars().count() as f64 * cap / 2.0 + 0.4 * cap, cap];
+    // the text's extent (advance one cap height, cell 2/3 of it) and a
+    // little of its white halo around the strokes
+    let n = d.text.chars().count() as f64;
+    let half = [((n - 1.0) + 2.0 / 3.0) * cap / 2.0 + 0.18 * cap, 0.68 * cap];
     let lo = [(d.centre[0] - half[0]).floor().max(0.0) as usize, (d.centre[1] - half[1]).floor().max(0.0) as usize];
     let hi = [((d.centre[0] + half[0]).ceil() as usize).min(w), ((d.centre[1] + half[1]).ceil() as usize).min(h)];
-    let k = ((PX_PER_LETTER / cap).round() as usize).max(1);
-    let (cw, ch) = (hi[0].saturating_sub(lo[0]) * k, hi[1].saturating_sub(lo[1]) * k);
-    let mut px = vec![255u8; cw * ch];
-    for y in 0..ch {
-        for x in 0..cw {
-            if grey[(lo[1] + y / k) * w + lo[0] + x / k] < 48 {
-                px[y * cw + x] = 0;
+    let src = Grey { w, h, px: grey.to_vec() };
+    pad(src.resampled(lo, hi, px_per_letter / cap, BLACK), 16)
+}
+
+impl Grey {
+    /// The pixels `lo..hi` of this image resampled bilinearly (between
+    /// pixel centres, so strokes keep their shape) by `k`, black where they
+    /// are darker than `black`, white elsewhere.
+    pub fn resampled(&self, lo: [usize; 2], hi: [usize; 2], k: f64, black: f64) -> Grey {
+        let size = |a: usize, b: usize| (b.saturating_sub(a) as f64 * k).round() as usize;
+        let (cw, ch) = (size(lo[0], hi[0]), size(lo[1], hi[1]));
+        let at = |x: usize, y: usize| self.px[y.min(self.h - 1) * self.w + x.min(self.w - 1)] as f64;
+        let mut px = vec![255u8; cw * ch];
+        for y in 0..ch {
+            for x in 0..cw {
+                let (fx, fy) = (((x as f64 + 0.5) / k - 0.5).max(0.0), ((y as f64 + 0.5) / k - 0.5).max(0.0));
+                let (x0, y0) = (lo[0] + fx as usize, lo[1] + fy as usize);
+                let (tx, ty) = (fx.fract(), fy.fract());
+                let top = at(x0, y0) * (1.0 - tx) + at(x0 + 1, y0) * tx;
+                let bottom = at(x0, y0 + 1) * (1.0 - tx) + at(x0 + 1, y0 + 1) * tx;
+                if top * (1.0 - ty) + bottom * ty < black {
+                    px[y * cw + x] = 0;
+                }
             }
         }
+        Grey { w: cw, h: ch, px }
     }
-    pad(Grey { w: cw, h: ch, px }, 16)
+
+    /// This (black and white) image at `k` times its size.
+    pub fn scaled(&self, k: f64) -> Grey {
+        self.resampled([0, 0], [self.w, self.h], k, 128.0)
+    }
+}
+
+/// Whether tesseract reads `want` in one of `looks` (images of the same
+/// code at different sizes, written to `stem-<i>.pgm`): a reader gets more
+/// than one look, as a person turns a piece to the light. Tesseract drops a
+/// narrow `1` at the end of a line at some sizes and not at others
+/// (andorra 1:50000's `F41` reads as `F4` at 32 and 24 px and right at 26
+/// and 22 px; the demo's `F1` reads at 32 px and as `F` at 26 px); a code
+/// that is not legible reads at none. `Err` holds what it read.
+pub fn reads_in(looks: &[Grey], stem: &Path, lines: usize, alphabet: &str, want: &str) -> Result<(), Vec<String>> {
+    let mut reads = Vec::new();
+    for (i, g) in looks.iter().enumerate() {
+        let path = stem.with_file_name(format!("{}-{i}.pgm", stem.file_name().unwrap().to_string_lossy()));
+        g.write_pgm(&path);
+        let r = read(&path, lines, alphabet);
+        if r == want {
+            return Ok(());
+        }
+        reads.push(r);
+    }
+    Err(reads)
 }

@@ -16,6 +16,8 @@
 //!   ([`LabelParams`]);
 //! * [`offset`]: the fit offsets; `piece.rs`: one segment piece made into
 //!   its solids; `stage.rs`: the stage;
+//! * `plate.rs`: the title plate, flat-topped with its text engraved
+//!   ([`TitlePlate`]);
 //! * [`stl`] and [`threemf`]: the output formats.
 //!
 //! Trees, roofs and stencils (design part 2) get rooms of their own beside
@@ -29,6 +31,7 @@ mod codes;
 mod kernel;
 pub mod offset;
 mod piece;
+mod plate;
 mod shell;
 mod stage;
 pub mod stl;
@@ -44,7 +47,7 @@ pub use shell::PillarParams;
 pub use stage::{design, VERSION};
 pub use types::{
     DesignParams, DesignSummary, Designed, DesignedPiece, Engraving, LayerStyle, Lying, PieceKind, Replaced,
-    SkippedPiece, PILLAR_LAYER,
+    SkippedPiece, TitlePlate, PILLAR_LAYER,
 };
 
 /// Why a solid could not be built.

@@ -108,8 +108,12 @@ fn extrude_islands(
         crumbs: 0,
         cut_label: false,
     };
+    let plate = ctx.p.title.as_ref().filter(|t| t.layer == ctx.layer_names[piece.layer]);
     let one = |poly: &Polygon<f64>, want: Option<(&MultiPolygon<f64>, f64)>| {
-        if piece.layer == 0 {
+        if let Some(t) = plate {
+            let opts = ExtrudeOptions { min_thickness_mm: ctx.p.min_thickness_mm };
+            crate::plate::plate(poly, ctx.tin, style, t, &opts)
+        } else if piece.layer == 0 {
             extrude_stepped_labelled(poly, ctx.tin, ctx.beds, ctx.p.min_thickness_mm, want)
         } else {
             let top = Offset(ctx.tin, style.thickness_mm - style.indent_mm);
@@ -174,7 +178,12 @@ fn extrude_islands(
 /// its pillars), each with its mesh problem if it has one.
 pub(crate) fn build(ctx: &Ctx, piece: &Piece, footprint: &MultiPolygon<f64>) -> Result<Built, DesignError> {
     let (p, style) = (ctx.p, ctx.styles[piece.layer]);
-    let (label, depth) = label_for(ctx, piece, largest(footprint).map(|i| &footprint.0[i]));
+    let plate = p.title.as_ref().is_some_and(|t| t.layer == ctx.layer_names[piece.layer]);
+    let (label, depth) = match plate {
+        // (the plate's text is its label)
+        true => (Ok(None), 0.0),
+        false => label_for(ctx, piece, largest(footprint).map(|i| &footprint.0[i])),
+    };
     let letters = label.as_ref().ok().and_then(|l| l.as_ref()).map(|l| (&l.letters, depth));
     let ex = extrude_islands(ctx, piece, footprint, letters)?;
     if ex.solid.triangles.is_empty() {

@@ -16,7 +16,7 @@ use crate::types::{DesignParams, DesignSummary, Designed, DesignedPiece, LayerSt
 use crate::DesignError;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 15;
+pub const VERSION: u32 = 16;
 
 /// The style of every segment layer, checked.
 fn styles<'a>(seg: &SegmentOutput, p: &'a DesignParams) -> Result<Vec<&'a LayerStyle>, DesignError> {
@@ -137,7 +137,7 @@ pub fn design(
             grow_mm: s.clearance(p.fit_offset_mm) / 2.0,
         })
         .collect();
-    let beds = Beds::new(&beds);
+    let beds = Beds::new(&beds, p.min_bed_wall_mm);
     let tin = TinSurface::new(&tri.mesh);
     let layer_names: Vec<String> = seg.layers.iter().map(|l| l.name.clone()).collect();
     let ctx = Ctx {

@@ -73,10 +73,37 @@ pub struct DesignParams {
     pub bed: [f64; 2],
     /// The thinnest a piece may be anywhere (mm).
     pub min_thickness_mm: f64,
+    /// The thinnest wall of base (mm) left at the terrain between two beds;
+    /// beds closer than that merge into one. Only with a fit offset (without
+    /// one the beds are the layers' areas).
+    #[serde(default = "d_min_bed_wall")]
+    pub min_bed_wall_mm: f64,
     /// How piece codes are engraved into the bottoms; `None`: not at all.
     pub labels: Option<LabelParams>,
     /// Shells on pillars for tall base pieces.
     pub pillars: PillarParams,
+    /// The title plate's layer and text, if the model has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub title: Option<TitlePlate>,
+}
+
+fn d_min_bed_wall() -> f64 {
+    1.2
+}
+
+/// What the title plate says and how it is engraved.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TitlePlate {
+    /// The plate's layer name.
+    pub layer: String,
+    /// The lines, top to bottom; a north arrow follows the second.
+    pub lines: Vec<String>,
+    /// Letter height (mm).
+    pub letter_mm: f64,
+    /// Stroke width (mm).
+    pub stroke_mm: f64,
+    /// How deep the letters are cut (mm).
+    pub depth_mm: f64,
 }
 
 /// The layer name of pillars: their own step in the assembly guide, before

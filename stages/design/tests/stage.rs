@@ -94,7 +94,12 @@ fn every_piece_is_printable_and_fits_its_bed() {
             // terrain (away from other layers and the region's edge).
             let at = |r: f64| [q[0] - n[0] * r, q[1] - n[1] * r];
             let (inner, outer) = (at(o / 2.0 - 1e-3), at(o / 2.0 + 0.02));
-            if dist(&others, q) < 2.0 * o || dist(&region, q) < 2.0 * o {
+            // (Near a corner the base's corners pointing into the bed are
+            // rounded to half the minimum wall.)
+            if dist(&others, q) < 2.0 * o
+                || dist(&region, q) < 2.0 * o
+                || corners.iter().any(|c| (c[0] - q[0]).hypot(c[1] - q[1]) < o + p.min_bed_wall_mm)
+            {
                 continue;
             }
             let (Some(zi), Some(zo)) = (base_top(&d, inner), base_top(&d, outer)) else { continue };

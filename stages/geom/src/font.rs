@@ -10,6 +10,7 @@
 //!   descenders (`g j p q y`) have their bowl raised to steps 4..12 and the
 //!   descender reaching down to 0 (`j` stays on the baseline, hooked);
 //! * `-` is at mid cap height, `_` on the baseline, `.` a short blob on it;
+//!   the pictures' captions also have `: , · % ( ) / –` and `©`;
 //!   a space (any whitespace) is a gap; any other character is a small box.
 //!
 //! The font is monospaced: every glyph lies in a cell 8 steps (2/3 of the
@@ -117,6 +118,11 @@ const GLYPHS: &[(char, &str)] = &[
     (',', "424130"),
     ('\u{b7}', "4647"),
     ('%', "008c 0b2b29090b 6383816163"),
+    ('(', "5c393350"),
+    (')', "3c595330"),
+    ('/', "108c"),
+    ('\u{2013}', "1676"),
+    ('\u{a9}', "2c6c8a826020020a2c 684837354464"),
 ];
 
 /// The strokes of `c`: empty for whitespace, the box for unknown characters.
@@ -240,7 +246,7 @@ mod tests {
     /// The characters piece codes may need.
     const NEEDED: &str = "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz-_.";
     /// The other characters the pictures' captions use.
-    const CAPTIONS: &str = ":,\u{b7}%";
+    const CAPTIONS: &str = ":,\u{b7}%()/\u{2013}\u{a9}";
     /// Heights and strokes (mm) the font must work at.
     const SIZES: [(f64, f64); 6] = [(3.0, 0.5), (3.0, 0.8), (4.0, 0.6), (5.0, 0.7), (6.0, 0.5), (6.0, 0.8)];
     const CODES: [&str; 4] = ["B-C1R2", "W-C2R1b", "BU-C3R4c", "RO-C1R2d"];

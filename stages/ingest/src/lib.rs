@@ -20,6 +20,7 @@ mod output;
 mod params;
 pub mod proj;
 mod stage;
+mod title;
 
 pub use error::IngestError;
 pub use geojson::{geojson, multipolygon as geojson_multipolygon};

@@ -76,7 +76,10 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
 
     let (objects, osm_counts, osm_issues) = read_osm(p, progress)?;
     progress.phase("classifying", objects.len() as u64);
-    let (features, classes) = classify(p, &objects, crs, &frame, &region, progress);
+    let (mut features, mut classes) = classify(p, &objects, crs, &frame, &region, progress);
+    if let Some(size) = p.title_plate_mm {
+        add_title(p, &mut features, &mut classes, &region, &heights, size)?;
+    }
     let model_size_mm = [frame.mm(rb.max().x - rb.min().x), frame.mm(rb.max().y - rb.min().y)];
     let max_z_mm = heights.z.iter().fold(f64::NEG_INFINITY, |m, z| m.max(*z as f64));
     let summary = IngestSummary {
@@ -102,6 +105,26 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
     let terrain =
         Terrain { frame, region, heights, classes: p.classes.iter().map(|c| c.name.clone()).collect(), features };
     Ok(Ingested { terrain, summary })
+}
+
+/// Adds the title plate to `features` (and its figures to `classes`).
+fn add_title(
+    p: &IngestParams,
+    features: &mut Vec<landscaper_model::Feature>,
+    classes: &mut std::collections::BTreeMap<String, crate::output::ClassSummary>,
+    region: &Polygon<f64>,
+    heights: &landscaper_model::HeightGrid,
+    size: [f64; 2],
+) -> Result<(), IngestError> {
+    let name = landscaper_model::title::TITLE_CLASS;
+    let class = p.classes.iter().position(|c| c.name == name).expect("the title class is in the config") as u16;
+    let plate = crate::title::plate(region, heights, size, class)?;
+    let s = classes.entry(name.to_string()).or_default();
+    s.areas += 1;
+    s.area_mm2 += geo::Area::unsigned_area(&plate.area);
+    // (features stay sorted by class: the title's class is the last)
+    features.push(plate);
+    Ok(())
 }
 
 /// What reading the DEM found, for messages and the summary.

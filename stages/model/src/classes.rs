@@ -220,7 +220,7 @@ fn class(name: &str, kind: FeatureKind, color: &str, tags: &[&str]) -> FeatureCl
 }
 
 /// The default feature classes, used when a config names none.
-pub(crate) fn default_feature_classes() -> Vec<FeatureClass> {
+pub fn default_feature_classes() -> Vec<FeatureClass> {
     use FeatureKind::*;
     let mut roads = class(
         "roads",

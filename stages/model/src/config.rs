@@ -18,6 +18,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::classes::{default_feature_classes, FeatureClass};
 use crate::fields::check_name;
+pub use crate::printer::{Bed, Printer};
 pub use crate::region::Region;
 
 /// A whole model description.
@@ -82,6 +83,10 @@ pub struct Config {
     /// each piece" is 0.8 here. A class may set its own.
     #[serde(default = "d_offset")]
     pub fit_offset_mm: f64,
+    /// The thinnest wall of base (mm) kept between two neighbouring beds at
+    /// the terrain; beds closer than that merge into one bed.
+    #[serde(default = "d_min_bed_wall")]
+    pub min_bed_wall_mm: f64,
     /// Triangulation parameters.
     #[serde(default)]
     pub triangulation: Triangulation,
@@ -97,6 +102,9 @@ pub struct Config {
     /// Thin shells on pillars for tall base pieces (paper section 7.2).
     #[serde(default)]
     pub pillars: Pillars,
+    /// A title plate: the name, scale, north arrow and attribution.
+    #[serde(default)]
+    pub title: Title,
     /// Where and what to write.
     #[serde(default)]
     pub output: Output,
@@ -105,47 +113,6 @@ pub struct Config {
 /// The precedence of the default classes where they overlap.
 pub const DEFAULT_PRIORITIES: [&str; 9] =
     ["water", "waterways", "railways", "roads", "paths", "buildings", "residential", "grass", "forest"];
-
-/// The printer: bed shape, height and nozzle.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct Printer {
-    /// The printable bed.
-    #[serde(default)]
-    pub bed: Bed,
-    /// Maximum printable height in mm.
-    #[serde(default = "d_height")]
-    pub max_height_mm: f64,
-    /// Nozzle diameter in mm.
-    #[serde(default = "d_nozzle")]
-    pub nozzle_mm: f64,
-    /// Margin kept free along the bed's edge, in mm.
-    #[serde(default = "d_margin")]
-    pub margin_mm: f64,
-}
-
-impl Default for Printer {
-    /// The paper's MakerGear M2: 200 × 250 mm bed, 200 mm high, 0.4 mm nozzle.
-    fn default() -> Self {
-        Printer { bed: Bed::default(), max_height_mm: d_height(), nozzle_mm: d_nozzle(), margin_mm: d_margin() }
-    }
-}
-
-/// The bed's printable shape.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields, rename_all = "snake_case")]
-pub enum Bed {
-    /// `[width, depth]` in mm.
-    Rectangle([f64; 2]),
-    /// Diameter in mm.
-    Circle(f64),
-}
-
-impl Default for Bed {
-    fn default() -> Self {
-        Bed::Rectangle([200.0, 250.0])
-    }
-}
 
 /// Input files. Relative paths resolve against the config file's directory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -272,6 +239,7 @@ impl Default for Segmentation {
 }
 
 pub use crate::labels::Labels;
+pub use crate::title::Title;
 
 /// Thin shells on pillars (paper section 7.2): a tall base piece is printed
 /// as its visible surface, a thin shell, carried by square pillars that
@@ -354,6 +322,15 @@ pub struct Pack {
     /// Infill fraction (0..1) of the print estimate.
     #[serde(default = "d_infill")]
     pub infill: f64,
+    /// Longest print session in hours (by the estimate): packing starts a new
+    /// plate rather than go over it. A piece that alone takes longer gets a
+    /// session of its own, and the build says so.
+    #[serde(default = "d_max_session_hours")]
+    pub max_session_hours: f64,
+    /// Filament to buy on top of the estimate, as a fraction (0.15: 15 %
+    /// more), for purging, failed first layers and the estimate's error.
+    #[serde(default = "d_filament_margin")]
+    pub filament_margin: f64,
 }
 
 fn d_spacing() -> f64 {
@@ -368,6 +345,12 @@ fn d_layer_height() -> f64 {
 fn d_infill() -> f64 {
     0.15
 }
+fn d_max_session_hours() -> f64 {
+    12.0
+}
+fn d_filament_margin() -> f64 {
+    0.15
+}
 
 impl Default for Pack {
     fn default() -> Self {
@@ -376,6 +359,8 @@ impl Default for Pack {
             rotation_step_deg: d_rotation_step(),
             layer_height_mm: d_layer_height(),
             infill: d_infill(),
+            max_session_hours: d_max_session_hours(),
+            filament_margin: d_filament_margin(),
         }
     }
 }
@@ -418,14 +403,8 @@ fn d_one() -> f64 {
 fn d_base() -> f64 {
     3.0
 }
-fn d_height() -> f64 {
-    200.0
-}
-fn d_nozzle() -> f64 {
-    0.4
-}
-fn d_margin() -> f64 {
-    5.0
+fn d_min_bed_wall() -> f64 {
+    1.2
 }
 fn d_offset() -> f64 {
     0.4
@@ -547,20 +526,27 @@ impl Config {
             cfg.scale = cfg.region.size_m()[0] * 1000.0 / w;
         }
         cfg.validate(path)?;
+        if cfg.title.enabled {
+            cfg.features.push(cfg.title.class());
+        }
         Ok(cfg)
     }
 
     /// The precedence of classes where features overlap: `priorities`, or
     /// the default order (see the field).
+    /// The title plate, when enabled, comes before all.
     pub fn effective_priorities(&self) -> Vec<String> {
-        if !self.priorities.is_empty() {
-            return self.priorities.clone();
-        }
-        DEFAULT_PRIORITIES
-            .iter()
-            .filter(|n| self.features.iter().any(|c| c.name == **n))
-            .map(|n| n.to_string())
-            .collect()
+        let title = self.title.enabled.then(|| crate::title::TITLE_CLASS.to_string());
+        let rest: Vec<String> = if !self.priorities.is_empty() {
+            self.priorities.clone()
+        } else {
+            DEFAULT_PRIORITIES
+                .iter()
+                .filter(|n| self.features.iter().any(|c| c.name == **n))
+                .map(|n| n.to_string())
+                .collect()
+        };
+        title.into_iter().chain(rest).collect()
     }
 
     /// The model's name (the config file's stem unless set).
@@ -588,6 +574,13 @@ impl Config {
         self.check_bed()?;
         self.check_settings()?;
         self.check_work()?;
+        self.title.check()?;
+        if self.title.enabled && self.features.iter().any(|c| c.name == crate::title::TITLE_CLASS) {
+            return Err(bad(
+                "features",
+                "a class is named `title`, the title plate's layer: rename it or set title.enabled to false".into(),
+            ));
+        }
         self.check_classes()
     }
 
@@ -606,6 +599,7 @@ impl Config {
             ("labels.max_height_mm", self.labels.max_height_mm),
             ("pack.rotation_step_deg", self.pack.rotation_step_deg),
             ("pack.layer_height_mm", self.pack.layer_height_mm),
+            ("pack.max_session_hours", self.pack.max_session_hours),
             ("pillars.shell_mm", self.pillars.shell_mm),
             ("pillars.spacing_mm", self.pillars.spacing_mm),
             ("pillars.size_mm", self.pillars.size_mm),
@@ -630,6 +624,8 @@ impl Config {
             ("inputs.dem_resolution_mm", self.inputs.dem_resolution_mm),
             ("base_thickness_mm", self.base_thickness_mm),
             ("fit_offset_mm", self.fit_offset_mm),
+            ("min_bed_wall_mm", self.min_bed_wall_mm),
+            ("printer.elephant_foot_mm", self.printer.elephant_foot_mm),
             ("min_overlap_mm2", self.min_overlap_mm2),
             ("printer.margin_mm", self.printer.margin_mm),
             ("segmentation.min_printable_area_mm2", self.segmentation.min_printable_area_mm2),
@@ -637,6 +633,7 @@ impl Config {
             ("labels.margin_mm", self.labels.margin_mm),
             ("labels.min_margin_mm", self.labels.min_margin_mm),
             ("pack.spacing_mm", self.pack.spacing_mm),
+            ("pack.filament_margin", self.pack.filament_margin),
             ("pillars.min_height_mm", self.pillars.min_height_mm),
         ];
         for (field, v) in non_negative {
@@ -674,6 +671,15 @@ impl Config {
                     "{} mm is more play than any printer needs: it is the total clearance between two pieces that \
                      meet, each giving up half (0.2–0.6 mm is usual; print the fit-test coupon to find yours)",
                     self.fit_offset_mm
+                ),
+            ));
+        }
+        if self.printer.elephant_foot_mm > self.printer.nozzle_mm {
+            return Err(bad(
+                "printer.elephant_foot_mm",
+                format!(
+                    "{} mm is more than the nozzle ({} mm): the first layer would lose its outline (0.1–0.2 mm is usual)",
+                    self.printer.elephant_foot_mm, self.printer.nozzle_mm
                 ),
             ));
         }

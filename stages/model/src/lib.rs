@@ -15,12 +15,14 @@ pub mod config;
 mod fields;
 mod labels;
 mod limits;
+mod printer;
 mod progress;
 mod region;
 mod terrain;
+pub mod title;
 pub mod width;
 
-pub use classes::{FeatureClass, FeatureKind, TagRule};
+pub use classes::{default_feature_classes, FeatureClass, FeatureKind, TagRule};
 pub use config::{Config, ConfigError};
 pub use progress::{NoProgress, ProgressSink};
 pub use terrain::{Feature, Frame, HeightGrid, SourceRef, Terrain};

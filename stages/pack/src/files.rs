@@ -109,12 +109,17 @@ fn slicer_config(params: &PackParams, support: bool) -> String {
     format!(
         "; Landscaper: settings of this print session\n; bed_shape = {bed}\n; max_print_height = {}\n\
          ; layer_height = {}\n; fill_density = {}%\n; skirts = 0\n; support_material = {}\n\
-         ; support_material_auto = 1\n; raft_layers = {}\n",
+         ; support_material_auto = 1\n; raft_layers = {}\n{}",
         params.max_height_mm,
         params.layer_height_mm,
         (params.infill * 100.0).round(),
         on(support),
-        if support { 2 } else { 0 }
+        if support { 2 } else { 0 },
+        if params.elephant_foot_mm > 0.0 {
+            format!("; elefant_foot_compensation = {}\n", params.elephant_foot_mm)
+        } else {
+            String::new()
+        }
     )
 }
 

@@ -10,7 +10,7 @@ pub(crate) const CAP_HEIGHT: f64 = 0.7;
 /// fractions of the SVG font size.
 const STROKE: f64 = 0.12;
 /// See [`STROKE`].
-const HALO: f64 = 0.25;
+const HALO: f64 = 0.4;
 
 /// The path `d` of `s` in the stroke font ([`landscaper_geom::text_strokes`],
 /// the font the codes are engraved in), `size` the em size, left end of the

@@ -73,12 +73,22 @@ pub struct PackParams {
     pub density_g_cm3: f64,
     /// Filament diameter (mm).
     pub filament_diameter_mm: f64,
+    /// Longest session by the estimate (minutes): a plate takes no piece
+    /// that would make it longer; a piece longer by itself gets its own.
+    pub max_session_minutes: f64,
+    /// Filament to buy on top of the estimate (fraction).
+    pub filament_margin: f64,
+    /// Elephant's-foot compensation (mm) the session files ask the slicer
+    /// for: each piece's first layer inset by this much. 0: not set.
+    #[serde(default)]
+    pub elephant_foot_mm: f64,
 }
 
 impl Default for PackParams {
     /// The paper's MakerGear M2 (200 × 250 mm bed, 5 mm margin, 200 mm high),
     /// 3 mm spacing, rotations every 15°, a 0.5 mm raster, and PLA at 0.2 mm
-    /// layers, 15 % infill, two 0.45 mm perimeters, 4 top and 3 bottom layers.
+    /// layers, 15 % infill, two 0.45 mm perimeters, 4 top and 3 bottom layers;
+    /// sessions of at most 12 h, 15 % more filament bought than estimated.
     /// The skin, support, raft and time constants are fitted (least squares
     /// on relative error, each kind against its own kind of extrusion in the
     /// G-code) to PrusaSlicer 2.5's slicing of the 59 sessions of the demo
@@ -112,6 +122,9 @@ impl Default for PackParams {
             piece_layer_s: 3.31,
             density_g_cm3: 1.24,
             filament_diameter_mm: 1.75,
+            max_session_minutes: 720.0,
+            filament_margin: 0.15,
+            elephant_foot_mm: 0.0,
         }
     }
 }
@@ -122,6 +135,7 @@ impl PackParams {
             bed: printer.bed.clone(),
             margin_mm: printer.margin_mm,
             max_height_mm: printer.max_height_mm,
+            elephant_foot_mm: printer.elephant_foot_mm,
             ..PackParams::default()
         }
     }
@@ -155,6 +169,7 @@ impl PackParams {
             ("raft_flow_mm3_s", self.raft_flow_mm3_s),
             ("density_g_cm3", self.density_g_cm3),
             ("filament_diameter_mm", self.filament_diameter_mm),
+            ("max_session_minutes", self.max_session_minutes),
         ] {
             if !pos(v) {
                 return bad(format!("{name} must be > 0, not {v}"));
@@ -169,6 +184,8 @@ impl PackParams {
             ("raft_edge_mm2", self.raft_edge_mm2),
             ("layer_change_s", self.layer_change_s),
             ("piece_layer_s", self.piece_layer_s),
+            ("filament_margin", self.filament_margin),
+            ("elephant_foot_mm", self.elephant_foot_mm),
         ] {
             if !nonneg(v) {
                 return bad(format!("{name} must be ≥ 0, not {v}"));

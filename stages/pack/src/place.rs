@@ -246,11 +246,14 @@ fn centred(plate: &Plate, bin: &mut Bin, piece: &Prepared, fp: &MultiPolygon<f64
 /// The bins of a packing, and the pieces (index) no empty plate could take, with why.
 pub(crate) type Packing = (Vec<Bin>, Vec<(usize, String)>);
 
-/// Packs `pieces` (already in packing order) into bins.
+/// Packs `pieces` (already in packing order) into bins. A piece goes onto a
+/// bin only if `room(bin's pieces, piece)` says the session stays short
+/// enough; an empty plate takes any piece.
 pub(crate) fn pack_material(
     plate: &Plate,
     pieces: &[&Prepared],
     footprints: &[&MultiPolygon<f64>],
+    room: impl Fn(&[Placed], usize) -> bool,
     mut tick: impl FnMut(),
 ) -> Packing {
     let mut bins: Vec<Bin> = Vec::new();
@@ -258,7 +261,7 @@ pub(crate) fn pack_material(
     for piece in pieces {
         let fp = footprints[piece.idx];
         let mut done = false;
-        for bin in bins.iter_mut() {
+        for bin in bins.iter_mut().filter(|b| room(&b.placed, piece.idx)) {
             if let Some((k, dx, dy, t, on_bed)) = find(plate, bin, piece, fp) {
                 put(bin, piece, k, [dx, dy], t, on_bed);
                 done = true;

@@ -24,8 +24,9 @@ pub fn svg_png(svg: &str, max_px: u32) -> Result<Vec<u8>, PackError> {
 }
 
 /// The smallest cap height (pixels) of any text in [`assembly_png`]: codes
-/// drawn this tall read by eye and by OCR.
-pub const MIN_CAP_PX: f64 = 10.0;
+/// drawn this tall read by eye and by OCR (at 10 px, two of 25 codes of
+/// andorra at 1:50000 did not).
+pub const MIN_CAP_PX: f64 = 14.0;
 
 /// The longest side (pixels) [`assembly_png`] grows to for its smallest text.
 pub const ASSEMBLY_MAX_PX: u32 = 12000;

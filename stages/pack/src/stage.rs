@@ -20,7 +20,7 @@ use crate::{PackError, PackParams};
 const ORDERS: [fn(&Prepared) -> f64; 3] = [|p| p.area, |p| p.box_area, |p| p.length];
 
 /// Format version of [`Packed`]; bump when the output changes.
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 /// A piece ready to pack: its packing data and its estimate.
 type Ready = (Prepared, PieceEstimate);
@@ -51,9 +51,14 @@ pub fn pack(designed: &Designed, params: &PackParams, progress: &dyn ProgressSin
             let session = run.session(bin, sessions.len() + 1, m);
             sessions.push(session);
         }
-        per_material.push(material_count(m, &sessions[first..]));
+        per_material.push(material_count(m, &sessions[first..], params));
     }
-    let summary = summarise(&sessions, &unplaced, per_material, shell_savings(designed, params));
+    let mut summary = summarise(&sessions, &unplaced, per_material, shell_savings(designed, params));
+    summary.long_pieces = sessions
+        .iter()
+        .filter(|s| s.print_minutes > params.max_session_minutes + 1e-9)
+        .flat_map(|s| s.placements.iter().map(|p| p.code.clone()))
+        .collect();
     Ok(Packed { sessions, unplaced, summary })
 }
 
@@ -175,7 +180,12 @@ impl Run<'_> {
                 order.sort_by(|a, b| {
                     key(b).total_cmp(&key(a)).then_with(|| pieces[a.idx].code.cmp(&pieces[b.idx].code))
                 });
-                pack_material(self.plate, &order, self.footprints, || {
+                let room = |placed: &[crate::place::Placed], idx: usize| {
+                    let e: Vec<PieceEstimate> =
+                        placed.iter().map(|pl| self.estimate(pl.idx)).chain([self.estimate(idx)]).collect();
+                    estimate::session(&e, self.params).2 <= self.params.max_session_minutes + 1e-9
+                };
+                pack_material(self.plate, &order, self.footprints, room, || {
                     if k == 0 {
                         self.progress.inc(1)
                     }
@@ -239,12 +249,15 @@ impl Run<'_> {
 }
 
 /// The figures of material `m` over its sessions.
-fn material_count(m: &str, mine: &[Session]) -> MaterialCount {
+fn material_count(m: &str, mine: &[Session], params: &PackParams) -> MaterialCount {
+    let filament_g: f64 = mine.iter().map(|s| s.filament_g).sum();
     MaterialCount {
         material: m.to_string(),
         pieces: mine.iter().map(|s| s.placements.len()).sum(),
         sessions: mine.len(),
-        filament_g: mine.iter().map(|s| s.filament_g).sum(),
+        first_session: mine.first().map_or(0, |s| s.index),
+        filament_g,
+        buy_kg: (filament_g * (1.0 + params.filament_margin) / 100.0).ceil() / 10.0,
         print_minutes: mine.iter().map(|s| s.print_minutes).sum(),
     }
 }
@@ -268,6 +281,7 @@ fn summarise(
         print_minutes: sessions.iter().map(|s| s.print_minutes).sum(),
         per_material,
         shells,
+        long_pieces: Vec::new(),
     }
 }
 /// The footprint's area and boundary length (mm², mm).

@@ -113,7 +113,9 @@ pub fn sessions_svg(packed: &Packed, params: &PackParams) -> String {
     let cols = packed.sessions.len().clamp(1, 4);
     let rows = packed.sessions.len().div_ceil(cols).max(1);
     let (cw, ch) = (bw + gap, bd + gap + title);
-    let (w, h) = (cols as f64 * cw + gap, rows as f64 * ch + gap);
+    let plan = print_plan(packed, params);
+    let top = PLAN_LINE * plan.len() as f64;
+    let (w, h) = (cols as f64 * cw + gap, rows as f64 * ch + gap + top);
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -124,12 +126,56 @@ pub fn sessions_svg(packed: &Packed, params: &PackParams) -> String {
         n(h)
     );
     let _ = writeln!(o, r#"<rect width="{}" height="{}" fill="white"/>"#, n(w), n(h));
+    for (k, line) in plan.iter().enumerate() {
+        text_left(&mut o, [gap, gap + PLAN_LINE * (k as f64 + 0.7)], 6.0, "black", line);
+    }
     for (k, s) in packed.sessions.iter().enumerate() {
-        let (ox, oy) = (gap + (k % cols) as f64 * cw, gap + (k / cols) as f64 * ch + title);
+        let (ox, oy) = (gap + (k % cols) as f64 * cw, gap + (k / cols) as f64 * ch + title + top);
         plate_panel(&mut o, s, params, [ox, oy]);
     }
     o.push_str("</svg>\n");
     o
+}
+
+/// Line height of the print plan above the plates (mm).
+const PLAN_LINE: f64 = 9.0;
+
+/// The print plan: per material in the order to print, its sessions, the
+/// filament it takes and the filament to buy, then the pieces that alone
+/// take longer than a session may.
+fn print_plan(packed: &Packed, params: &PackParams) -> Vec<String> {
+    let mut lines = vec![format!(
+        "Print in this order ({} sessions, {:.1} h, at most {:.1} h a session):",
+        packed.summary.sessions,
+        packed.summary.print_minutes / 60.0,
+        params.max_session_minutes / 60.0
+    )];
+    for m in &packed.summary.per_material {
+        let last = m.first_session + m.sessions.saturating_sub(1);
+        let which =
+            if m.sessions == 1 { format!("session {last}") } else { format!("sessions {}–{last}", m.first_session) };
+        lines.push(format!(
+            "{}: {which} · {} · {:.2} kg, buy {:.1} kg · {:.1} h",
+            m.material,
+            pieces(m.pieces),
+            m.filament_g / 1000.0,
+            m.buy_kg,
+            m.print_minutes / 60.0
+        ));
+    }
+    if !packed.summary.long_pieces.is_empty() {
+        lines.push(format!("Longer than a session alone: {}", packed.summary.long_pieces.join(" ")));
+    }
+    lines
+}
+
+/// "1 piece", "2 pieces".
+fn pieces(n: usize) -> String {
+    if n == 1 {
+        "1 piece".into()
+    } else {
+        format!("{n} pieces")
+    }
 }
 
 /// One session's plate with its top left corner at `at`: the title, the
@@ -145,12 +191,13 @@ fn plate_panel(o: &mut String, s: &Session, params: &PackParams, at: Pt) {
         5.0,
         "black",
         &format!(
-            "{} · {} pieces · {:.0} % · {:.0} g · {:.1} h",
+            "{} · {} · {:.0} % · {:.0} g · {:.1} h{}",
             s.file_stem,
-            s.placements.len(),
+            pieces(s.placements.len()),
             100.0 * s.bed_fill,
             s.filament_g,
-            s.print_minutes / 60.0
+            s.print_minutes / 60.0,
+            if s.print_minutes > params.max_session_minutes + 1e-9 { " · over the cap: one long piece" } else { "" }
         ),
     );
     bed_outline(o, params, at, [bw, bd], &f);
@@ -241,14 +288,14 @@ fn layer_order(designed: &Designed) -> Vec<String> {
 /// (lettered columns, numbered rows); what earlier steps placed is shown
 /// grey. Pieces not in any session are dashed. A legend lists the steps:
 /// colour, layer, material, pieces. Every piece's code is one `<text>`
-/// element.
-pub fn assembly_svg(designed: &Designed, packed: &Packed) -> String {
+/// element. The `credits` (the data's attribution) close the picture.
+pub fn assembly_svg(designed: &Designed, packed: &Packed, credits: &[String]) -> String {
     let layers = layer_order(designed);
     let printed: BTreeSet<&str> =
         packed.sessions.iter().flat_map(|s| s.placements.iter().map(|p| p.code.as_str())).collect();
-    let g0 = Guide::new(designed, layers.len(), 0);
+    let g0 = Guide::new(designed, layers.len(), 0, credits.len());
     let (small, list) = small_codes(designed, &layers, &g0);
-    let g = Guide::new(designed, layers.len(), list.len());
+    let g = Guide::new(designed, layers.len(), list.len(), credits.len());
     let mut o = String::new();
     let _ = writeln!(
         o,
@@ -269,7 +316,12 @@ pub fn assembly_svg(designed: &Designed, packed: &Packed) -> String {
     }
     guide.legend(&mut o, &layers);
     guide.list(&mut o, &layers, &list);
-    o.push_str("</svg>\n");
+    let _ = writeln!(o, r#"<g id="credits">"#);
+    for (k, line) in credits.iter().enumerate() {
+        let y = g.h - g.gap / 2.0 - (credits.len() - 1 - k) as f64 * LIST_LINE * g.unit;
+        text_left(&mut o, [g.gap, y], LIST_FONT * g.unit, "#404040", line);
+    }
+    o.push_str("</g>\n</svg>\n");
     o
 }
 
@@ -305,8 +357,8 @@ struct Guide {
 
 impl Guide {
     /// The layout of `designed`'s guide in `steps` panels (at most three a
-    /// row) above the legend.
-    fn new(designed: &Designed, steps: usize, list_lines: usize) -> Guide {
+    /// row) above the legend, the list of `list_lines` and `credits` lines.
+    fn new(designed: &Designed, steps: usize, list_lines: usize, credits: usize) -> Guide {
         let all = points_bbox(designed.pieces.iter().flat_map(|p| {
             p.footprint.0.iter().flat_map(|q| q.exterior().0.iter().map(|c| [c.x, c.y])).collect::<Vec<_>>()
         }))
@@ -318,7 +370,7 @@ impl Guide {
         let rows = steps.div_ceil(cols).max(1);
         let (cw, ch) = (mw + gap, mh + gap + title);
         let list_h = if list_lines == 0 { 0.0 } else { (list_lines as f64 + 2.0) * LIST_LINE * unit };
-        let legend_h = (steps as f64 + 1.5) * 6.0 * unit + gap + list_h;
+        let legend_h = (steps as f64 + 1.5) * 6.0 * unit + gap + list_h + credits as f64 * LIST_LINE * unit;
         let (w, h) = (cols as f64 * cw + gap, rows as f64 * ch + gap + legend_h);
         let (sw, fs_title) = (0.25 * unit, 4.0 * unit);
         Guide { all, mw, unit, gap, title, cols, rows, cw, ch, w, h, sw, fs_title }
@@ -417,15 +469,15 @@ impl Steps<'_> {
                 n(g.sw * 2.0)
             );
         }
-        for p in &mine {
+        // The dots first, so that no dot lies on a code's halo.
+        for p in mine.iter().filter(|p| self.small.contains(p.code.as_str())) {
+            let q = label_point(&p.footprint).0;
+            let q = f(q[0], q[1]);
+            let _ = writeln!(o, r#"<circle cx="{}" cy="{}" r="{}" fill="black"/>"#, n(q[0]), n(q[1]), n(0.4 * unit));
+        }
+        for p in mine.iter().filter(|p| !self.small.contains(p.code.as_str())) {
             let (c, r) = label_point(&p.footprint);
-            let q = f(c[0], c[1]);
-            if self.small.contains(p.code.as_str()) {
-                let _ =
-                    writeln!(o, r#"<circle cx="{}" cy="{}" r="{}" fill="black"/>"#, n(q[0]), n(q[1]), n(0.4 * unit));
-            } else {
-                text(o, q, font_size(&p.code, r, LEGIBLE * unit, 4.0 * unit), "black", &p.code);
-            }
+            text(o, f(c[0], c[1]), font_size(&p.code, r, LEGIBLE * unit, 4.0 * unit), "black", &p.code);
         }
         self.index(o);
         o.push_str("</g>\n");
@@ -527,7 +579,7 @@ impl Steps<'_> {
                 [gap + 6.0 * unit, y + 3.3 * unit],
                 3.5 * unit,
                 "black",
-                &format!("{}. {layer}: {}, {} pieces{note}", k + 1, first.material, mine.len()),
+                &format!("{}. {layer}: {}, {}{note}", k + 1, first.material, pieces(mine.len())),
             );
         }
         o.push_str("</g>\n");

@@ -64,8 +64,12 @@ pub struct MaterialCount {
     pub pieces: usize,
     /// Sessions.
     pub sessions: usize,
+    /// The number of its first session (they follow on; 0 if none).
+    pub first_session: usize,
     /// Estimated filament (g).
     pub filament_g: f64,
+    /// Filament to buy (kg): the estimate and the margin, rounded up to 0.1 kg.
+    pub buy_kg: f64,
     /// Estimated print time (minutes).
     pub print_minutes: f64,
 }
@@ -94,6 +98,9 @@ pub struct PackSummary {
     /// What the shells on pillars save against solid base pieces, if any
     /// piece is one.
     pub shells: Option<ShellSavings>,
+    /// Pieces that alone take longer than the longest session allowed: each
+    /// is its own session.
+    pub long_pieces: Vec<String>,
 }
 
 /// Shells on pillars against the solid base pieces they replace, estimated

@@ -92,7 +92,7 @@ fn not_manifold_pieces_are_left_out() {
 #[test]
 fn assembly_svg_names_every_piece_once() {
     let (d, packed, _) = sample();
-    let svg = assembly_svg(&d, &packed);
+    let svg = assembly_svg(&d, &packed, &[]);
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     let texts: Vec<&str> =
         svg.split("<text").skip(1).map(|t| &t[t.find('>').unwrap() + 1..t.find("</text>").unwrap()]).collect();
@@ -124,7 +124,7 @@ fn sessions_svg_shows_every_plate() {
 #[test]
 fn assembly_png_renders() {
     let (d, packed, _) = sample();
-    let png = assembly_png(&assembly_svg(&d, &packed)).expect("png");
+    let png = assembly_png(&assembly_svg(&d, &packed, &[])).expect("png");
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     // Width and height from the IHDR chunk: the longer side is the promised
     // size, or more where the smallest text would be under MIN_CAP_PX.
@@ -133,10 +133,14 @@ fn assembly_png_renders() {
         let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
         w.max(h)
     };
-    assert_eq!(size(&png), landscaper_pack::ASSEMBLY_PX);
-    // A 1000-unit guide whose smallest text is 2 units: 1000 × 10 / (2 × 0.7) px.
+    assert!((landscaper_pack::ASSEMBLY_PX..=landscaper_pack::ASSEMBLY_MAX_PX).contains(&size(&png)), "{}", size(&png));
+    // A 1000-unit guide whose smallest text is 2 units (cap height 0.7 em):
+    // 1000 × MIN_CAP_PX / (2 × 0.7) px; one whose text is large: the promised size.
     let tiny = r#"<svg xmlns="http://www.w3.org/2000/svg" width="1000" height="500" viewBox="0 0 1000 500"><text x="10" y="10" font-size="2">B-C1R1</text><text x="10" y="30" font-size="20">Step</text></svg>"#;
-    assert_eq!(size(&assembly_png(tiny).unwrap()), 7143);
+    let want = (1000.0 * landscaper_pack::MIN_CAP_PX / 1.4).ceil() as u32;
+    assert_eq!(size(&assembly_png(tiny).unwrap()), want);
+    let large = tiny.replace("font-size=\"2\"", "font-size=\"30\"");
+    assert_eq!(size(&assembly_png(&large).unwrap()), landscaper_pack::ASSEMBLY_PX);
     assert!(assembly_png("not svg").is_err());
 }
 
@@ -210,4 +214,57 @@ fn the_preview_shows_every_colour_shaded_and_is_deterministic() {
     // Shaded: the tops and the two visible sides of a slab differ in brightness.
     let reds: std::collections::BTreeSet<u32> = px.iter().filter(|p| p[0] > 2 * p[2].max(10)).map(|p| p[0]).collect();
     assert!(reds.len() >= 3, "{reds:?}");
+}
+
+/// The extent along x (mm) of the extrusions on the first layer of `gcode`.
+fn first_layer_width(gcode: &str) -> f64 {
+    let (mut z, mut first, mut x) = (None::<f64>, None::<f64>, (f64::INFINITY, f64::NEG_INFINITY));
+    for l in gcode.lines() {
+        if let Some(v) = l.strip_prefix(";Z:") {
+            z = v.trim().parse().ok();
+            if first.is_none() {
+                first = z;
+            }
+            continue;
+        }
+        if z.is_none() || z != first || !l.starts_with("G1 ") || !l.contains(" E") {
+            continue;
+        }
+        for v in l.split_whitespace().filter_map(|w| w.strip_prefix('X')).filter_map(|v| v.parse::<f64>().ok()) {
+            x = (x.0.min(v), x.1.max(v));
+        }
+    }
+    x.1 - x.0
+}
+
+#[test]
+fn the_session_file_asks_the_slicer_for_elephant_foot_compensation() {
+    let found = std::process::Command::new("prusa-slicer").arg("--help").env("QT_QPA_PLATFORM", "offscreen").output();
+    if found.is_err() {
+        landscaper_model::skip("prusa-slicer is not on PATH: the elephant's-foot test");
+        return;
+    }
+    let d = designed(vec![flat("A", "base", "PLA", vec![rect(0.0, 0.0, 30.0, 20.0)], 2.0)]);
+    let dir = tempfile::tempdir().unwrap();
+    let mut widths = Vec::new();
+    for foot in [0.0, 0.3] {
+        let p = PackParams { elephant_foot_mm: foot, ..PackParams::default() };
+        let packed = pack(&d, &p, &NoProgress).unwrap();
+        let s = &packed.sessions[0];
+        let bytes = session_3mf(&d, s, &p);
+        let mut z = zip::ZipArchive::new(std::io::Cursor::new(&bytes[..])).unwrap();
+        let mut config = String::new();
+        z.by_name("Metadata/Slic3r_PE.config").unwrap().read_to_string(&mut config).unwrap();
+        assert_eq!(config.contains("elefant_foot_compensation"), foot > 0.0, "{config}");
+        let mf = dir.path().join(format!("{foot}.3mf"));
+        std::fs::write(&mf, bytes).unwrap();
+        let gcode = dir.path().join(format!("{foot}.gcode"));
+        landscaper_pack::slicer::slice(&mf, &gcode, &p).expect("slice");
+        widths.push(first_layer_width(&std::fs::read_to_string(&gcode).unwrap()));
+    }
+    // The piece may be turned on the plate: its first layer is 30 or 20 mm
+    // wide less the extrusion; with the compensation 0.3 mm less each side.
+    let narrower = widths[0] - widths[1];
+    assert!((narrower - 0.6).abs() < 0.15, "first layer {widths:?} mm wide: {narrower} mm narrower");
+    println!("first layer {:.3} mm wide, {:.3} mm with 0.3 mm compensation", widths[0], widths[1]);
 }

@@ -272,7 +272,7 @@ fn deterministic_bytes_whatever_the_threads() {
         assert_eq!(landscaper_pack::session_stl(&d, x), landscaper_pack::session_stl(&d, y));
     }
     assert_eq!(landscaper_pack::sessions_svg(&a, &p), landscaper_pack::sessions_svg(&b, &p));
-    assert_eq!(landscaper_pack::assembly_svg(&d, &a), landscaper_pack::assembly_svg(&d, &b));
+    assert_eq!(landscaper_pack::assembly_svg(&d, &a, &[]), landscaper_pack::assembly_svg(&d, &b, &[]));
     let bytes = bincode::serde::encode_to_vec(&a, bincode::config::standard()).unwrap();
     let (back, _): (Packed, usize) = bincode::serde::decode_from_slice(&bytes, bincode::config::standard()).unwrap();
     assert_eq!(back, a);
@@ -317,4 +317,37 @@ fn progress_is_reported() {
     pack(&d, &PackParams::default(), &c).unwrap();
     assert_eq!(c.0.load(Ordering::SeqCst), d.pieces.len() as u64);
     assert_eq!(c.1.load(Ordering::SeqCst), d.pieces.len() as u64);
+}
+
+#[test]
+fn sessions_keep_within_the_cap_but_for_a_long_piece_alone() {
+    // 20 small tiles (a few minutes each) and one tall block of a couple of hours.
+    let mut pieces: Vec<_> =
+        (0..20).map(|i| flat(&format!("T{i:02}"), "roads", "PLA", vec![rect(0.0, 0.0, 30.0, 30.0)], 6.0)).collect();
+    pieces.push(flat("TALL", "roads", "PLA", vec![rect(0.0, 0.0, 60.0, 60.0)], 60.0));
+    let d = designed(pieces);
+    let free = run(&d, &PackParams::default());
+    let minutes: Vec<f64> = free.sessions.iter().map(|s| s.print_minutes).collect();
+    let total: f64 = minutes.iter().sum();
+    assert_eq!(free.sessions.len(), 1, "without a tight cap one plate holds all: {minutes:?}");
+    // A cap below the block's time, above any tile's: the tiles fill plates up
+    // to it, the block is alone and over it.
+    let tall = run(&designed(vec![d.pieces[20].clone()]), &PackParams::default()).summary.print_minutes;
+    let cap = tall * 0.5;
+    let p = PackParams { max_session_minutes: cap, ..PackParams::default() };
+    let packed = run(&d, &p);
+    each_once(&d, &packed);
+    exact(&packed, &p);
+    for s in &packed.sessions {
+        let alone = s.placements.len() == 1;
+        assert!(s.print_minutes <= cap + 1e-9 || alone, "session {} {:.0} min > {cap:.0}", s.index, s.print_minutes);
+    }
+    assert_eq!(packed.summary.long_pieces, vec!["TALL".to_string()]);
+    // the tall piece alone, and the rest in sessions within the cap
+    let rest = ((total - tall) / cap).ceil() as usize;
+    assert!(packed.sessions.len() > rest, "{} sessions", packed.sessions.len());
+    // The filament to buy: the estimate, 15 % more, rounded up to 0.1 kg.
+    let m = &packed.summary.per_material[0];
+    assert_eq!((m.first_session, m.sessions), (1, packed.sessions.len()));
+    assert!(m.buy_kg >= m.filament_g * 1.15 / 1000.0 && m.buy_kg < m.filament_g * 1.15 / 1000.0 + 0.1 + 1e-9);
 }

@@ -11,6 +11,13 @@
 //! together is where the base's top steps down from the terrain; it is given
 //! to the footprint triangulation as constraints ([`Beds::edges`]), while the
 //! layers' own outlines are the terrain's edges already.
+//!
+//! Between two beds the base keeps a wall of at least the minimum width
+//! at the terrain, or the beds merge: the union of the bands is closed
+//! (grown, then shrunk) by half that width, which fills every gap
+//! narrower than it and rounds the base's corners that point into a bed
+//! to half of it. A point of a filled gap is lowered by the deepest indent
+//! among the beds whose band is within the minimum width of it.
 
 use geo_types::MultiPolygon;
 use rayon::prelude::*;
@@ -91,6 +98,15 @@ impl AreaIndex {
     }
 }
 
+/// `area` grown by `r` (mm) and shrunk back: gaps narrower than `2 r`
+/// filled. Unchanged for `r <= 0`.
+fn close(area: &MultiPolygon<f64>, r: f64) -> MultiPolygon<f64> {
+    if r <= 0.0 || area.0.is_empty() {
+        return area.clone();
+    }
+    crate::offset::shrink(&crate::offset::grow(area, r), r)
+}
+
 /// The beds of a model, indexed once for all its base pieces.
 pub struct Beds<'a> {
     beds: Vec<Bed<'a>>,
@@ -106,11 +122,14 @@ pub struct Beds<'a> {
     edges: SegGrid,
     /// The bed of the deepest indent.
     deepest: Option<usize>,
+    /// The minimum wall (mm) between beds.
+    min_wall: f64,
 }
 
 impl<'a> Beds<'a> {
-    /// Indexes `beds`; layers with the same indent share a level.
-    pub fn new(beds: &[Bed<'a>]) -> Beds<'a> {
+    /// Indexes `beds`; layers with the same indent share a level. Walls
+    /// between beds thinner than `min_wall` (mm) are filled.
+    pub fn new(beds: &[Bed<'a>], min_wall: f64) -> Beds<'a> {
         let mut indents: Vec<f64> = vec![0.0];
         let mut level = Vec::with_capacity(beds.len());
         for b in beds {
@@ -133,6 +152,7 @@ impl<'a> Beds<'a> {
             })
             .collect();
         let union = geo::unary_union(grown_areas.iter().flat_map(|g| g.0.iter()));
+        let union = close(&union, min_wall / 2.0);
         let union = geo::Simplify::simplify(&union, BAND_TOLERANCE_MM);
         let deepest = (0..beds.len()).max_by(|&a, &b| beds[a].indent_mm.total_cmp(&beds[b].indent_mm).then(b.cmp(&a)));
         Beds {
@@ -144,6 +164,7 @@ impl<'a> Beds<'a> {
             beds: beds.to_vec(),
             indents,
             level,
+            min_wall,
         }
     }
 
@@ -163,9 +184,10 @@ impl<'a> Beds<'a> {
     }
 
     /// The bed at `p`: the first whose own area holds it, else, inside the
-    /// outer boundary of all beds, the deepest whose band holds it (or the
-    /// deepest of all, where the union's boundary and the single bands
-    /// disagree by rounding).
+    /// outer boundary of all beds, the deepest whose band holds it, else
+    /// (in a filled gap) the deepest whose band is within the minimum wall
+    /// of it (or the deepest of all, where the union's boundary and the
+    /// single bands disagree by rounding).
     pub fn at(&self, p: [f64; 2], scratch: &mut Vec<u32>) -> Option<usize> {
         if let Some(b) = self.inner.iter().position(|ix| ix.as_ref().is_some_and(|ix| ix.contains(p, scratch))) {
             return Some(b);
@@ -174,11 +196,21 @@ impl<'a> Beds<'a> {
             return None;
         }
         let mut best: Option<usize> = None;
+        let consider = |b: usize, best: &mut Option<usize>| {
+            if best.is_none_or(|k| self.indents[self.level[b]] > self.indents[self.level[k]]) {
+                *best = Some(b);
+            }
+        };
         for (b, ix) in self.grown.iter().enumerate() {
-            if ix.as_ref().is_some_and(|ix| ix.contains(p, scratch))
-                && best.is_none_or(|k| self.indents[self.level[b]] > self.indents[self.level[k]])
-            {
-                best = Some(b);
+            if ix.as_ref().is_some_and(|ix| ix.contains(p, scratch)) {
+                consider(b, &mut best);
+            }
+        }
+        if best.is_none() {
+            for (b, ix) in self.grown.iter().enumerate() {
+                if ix.as_ref().is_some_and(|ix| ix.grid.distance_within(p, self.min_wall, scratch).is_some()) {
+                    consider(b, &mut best);
+                }
             }
         }
         best.or(self.deepest)

@@ -60,6 +60,8 @@ pub fn params(offset: f64) -> DesignParams {
         min_thickness_mm: 0.5,
         labels: Some(landscaper_design::LabelParams::default()),
         pillars: landscaper_design::PillarParams::default(),
+        title: None,
+        min_bed_wall_mm: 1.2,
     }
 }
 
