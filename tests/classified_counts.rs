@@ -13,8 +13,9 @@
 //! reference below adds it.
 //!
 //! An object counts for Landscaper when it reaches its class: kept, dropped
-//! for being below the class's `min_area_mm2`, or clipped away (its bounding
-//! box meets the region's but the polygon does not).
+//! for being below the class's `min_area_mm2`, clipped away (its bounding
+//! box meets the region's but the polygon does not), or left out as
+//! underground or covered.
 
 mod common;
 use common::*;
@@ -35,7 +36,8 @@ fn counts(config: &str) -> Option<std::collections::BTreeMap<String, u64>> {
             .iter()
             .map(|(k, c)| {
                 let skipped = |why: &str| c.skipped.get(why).copied().unwrap_or(0);
-                (k.clone(), c.sources + skipped("smaller than min_area_mm2") + skipped("outside the region"))
+                let hidden = skipped(landscaper_ingest::UNDERGROUND);
+                (k.clone(), c.sources + skipped("smaller than min_area_mm2") + skipped("outside the region") + hidden)
             })
             .collect(),
     )

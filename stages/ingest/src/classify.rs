@@ -128,9 +128,13 @@ pub(crate) fn classify(
     (features, summaries)
 }
 
+/// Why an underground or covered object is not in its class.
+pub const UNDERGROUND: &str = "underground or covered (tunnel, culvert, covered=yes)";
+
 /// The objects of each class, in OSM id order: each object goes to the
 /// first class that selects it (and to later `shared` ones); an object of
-/// the wrong geometry for a class is counted in its summary as skipped.
+/// the wrong geometry for a class, or underground where the class leaves
+/// those out, is counted in its summary as skipped.
 fn sort_into_classes<'o>(
     p: &IngestParams,
     objects: &'o [OsmObject],
@@ -151,7 +155,10 @@ fn sort_into_classes<'o>(
                 (OsmGeometry::Area(_), FeatureKind::Area | FeatureKind::Building)
                     | (OsmGeometry::Line(_), FeatureKind::Path)
             );
-            if fits {
+            if fits && !c.underground && landscaper_model::is_underground(tags.iter().copied()) {
+                *summaries.get_mut(&c.name).unwrap().skipped.entry(UNDERGROUND.into()).or_insert(0) += 1;
+                taken = true;
+            } else if fits {
                 members[ci].push(o);
                 taken = true;
             } else {

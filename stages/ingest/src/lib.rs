@@ -22,6 +22,7 @@ pub mod proj;
 mod stage;
 mod title;
 
+pub use classify::UNDERGROUND;
 pub use error::IngestError;
 pub use geojson::{geojson, multipolygon as geojson_multipolygon};
 pub use output::{summary, ClassSummary, IngestSummary, Ingested};

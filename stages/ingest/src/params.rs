@@ -36,6 +36,8 @@ pub struct ClassSelect {
     pub clearance_mm: f64,
     /// Smallest kept area (mm²).
     pub min_area_mm2: f64,
+    /// Whether underground and covered objects are kept.
+    pub underground: bool,
 }
 
 /// Everything ingest reads. File paths are not part of the cache key (their
@@ -115,6 +117,7 @@ impl IngestParams {
                 min_outline_mm: c.min_outline_mm(cfg.fit_offset_mm),
                 clearance_mm: c.clearance_mm(cfg.fit_offset_mm),
                 min_area_mm2: c.min_area_mm2,
+                underground: c.underground,
             })
             .collect();
         IngestParams {

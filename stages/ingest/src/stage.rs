@@ -13,7 +13,7 @@ use crate::params::IngestParams;
 use crate::proj::Crs;
 
 /// Bumped when ingest's output changes for the same inputs and parameters.
-pub const VERSION: u32 = 6;
+pub const VERSION: u32 = 7;
 
 /// Reads every DEM file (in parallel, each checked against the Earth's
 /// range) and mosaics them into one raster: tiles of one grid side by

@@ -72,6 +72,23 @@ pub struct FeatureClass {
     /// Smallest area in model mm² kept for this class; smaller ones are dropped and counted.
     #[serde(default = "d_min_area")]
     pub min_area_mm2: f64,
+    /// Keep objects that are underground or under cover (a `tunnel` other
+    /// than `no`: tunnels, culverts, building passages; `covered=yes`;
+    /// `location=underground|underwater`). By default they are left out
+    /// (and counted), as nothing of them shows on the surface.
+    #[serde(default)]
+    pub underground: bool,
+}
+
+/// Whether an object with `tags` is underground or under cover: what a
+/// class leaves out unless it sets `underground`.
+pub fn is_underground<'a>(tags: impl IntoIterator<Item = (&'a str, &'a str)>) -> bool {
+    tags.into_iter().any(|(k, v)| match k {
+        "tunnel" => v != "no",
+        "covered" => v == "yes",
+        "location" => matches!(v, "underground" | "underwater"),
+        _ => false,
+    })
 }
 
 fn d_color() -> String {
@@ -216,6 +233,7 @@ fn class(name: &str, kind: FeatureKind, color: &str, tags: &[&str]) -> FeatureCl
         min_printed_width_mm: d_min_printed_width(),
         fit_offset_mm: None,
         min_area_mm2: d_min_area(),
+        underground: false,
     }
 }
 

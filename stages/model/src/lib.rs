@@ -22,7 +22,7 @@ mod terrain;
 pub mod title;
 pub mod width;
 
-pub use classes::{default_feature_classes, FeatureClass, FeatureKind, TagRule};
+pub use classes::{default_feature_classes, is_underground, FeatureClass, FeatureKind, TagRule};
 pub use config::{Config, ConfigError};
 pub use progress::{NoProgress, ProgressSink};
 pub use terrain::{Feature, Frame, HeightGrid, SourceRef, Terrain};

@@ -126,6 +126,7 @@ impl Title {
             min_printed_width_mm: 0.8,
             fit_offset_mm: None,
             min_area_mm2: 0.0,
+            underground: false,
         }
     }
 
