@@ -236,8 +236,7 @@ fn path_features(
             continue;
         };
         let ls = LineString::new(ls.coords().map(|c| to_model(*c)).collect());
-        let width_m = o.tag(&key).and_then(|v| c.widths_m.get(v)).copied().unwrap_or(c.width_m);
-        let w = frame.mm(width_m).max(c.min_outline_mm);
+        let w = crate::widths::outline_mm(o, &key, c, frame);
         let style = geo::algorithm::buffer::BufferStyle::new(w / 2.0)
             .line_join(geo::algorithm::buffer::LineJoin::Round(ARC_STEP_RAD))
             .line_cap(geo::algorithm::buffer::LineCap::Round(ARC_STEP_RAD));

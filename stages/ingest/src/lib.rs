@@ -21,6 +21,7 @@ mod params;
 pub mod proj;
 mod stage;
 mod title;
+mod widths;
 
 pub use classify::UNDERGROUND;
 pub use error::IngestError;

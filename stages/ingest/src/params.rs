@@ -27,6 +27,8 @@ pub struct ClassSelect {
     pub width_m: f64,
     /// Path width per tag value (m).
     pub widths_m: BTreeMap<String, f64>,
+    /// Factors of the printed minimum width per tag value.
+    pub min_width_factors: BTreeMap<String, f64>,
     /// The narrowest outline (mm) of a feature: the class's minimum printed
     /// width plus its clearance (paths are widened to it, small buildings
     /// grown to it, narrower parts of areas removed).
@@ -114,6 +116,7 @@ impl IngestParams {
                 shared: c.shared,
                 width_m: c.width_m,
                 widths_m: c.widths_m.clone(),
+                min_width_factors: c.min_width_factors.clone(),
                 min_outline_mm: c.min_outline_mm(cfg.fit_offset_mm),
                 clearance_mm: c.clearance_mm(cfg.fit_offset_mm),
                 min_area_mm2: c.min_area_mm2,

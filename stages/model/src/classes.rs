@@ -49,13 +49,19 @@ pub struct FeatureClass {
     /// How deep the base is indented under the layer, in mm.
     #[serde(default = "d_indent")]
     pub indent_mm: f64,
-    /// Real-world width of a path in metres (paths only); a per-value
-    /// override table is in `widths_m`.
+    /// Real-world width of a path in metres (paths only), where the object
+    /// has no `width` or `lanes` tag and its value is not in `widths_m`.
     #[serde(default = "d_width")]
     pub width_m: f64,
     /// Widths in metres per value of the first tag key, e.g. `{"primary": 12}`.
     #[serde(default)]
     pub widths_m: std::collections::BTreeMap<String, f64>,
+    /// Paths only: per value of the first tag key, how many times
+    /// `min_printed_width_mm` the path prints at least, e.g.
+    /// `{"primary": 2.0}`, so the hierarchy still shows where real widths
+    /// at scale are all below the minimum (values not listed: 1).
+    #[serde(default)]
+    pub min_width_factors: std::collections::BTreeMap<String, f64>,
     /// The narrowest a printed piece of this class may be, in model mm
     /// (paper section 6.1 asks for at least 0.5 mm; the default 0.8 mm is two
     /// 0.4 mm extrusion lines). Ingest widens paths (and grows small
@@ -213,6 +219,12 @@ impl FeatureClass {
         if let Some((k, w)) = self.widths_m.iter().find(|(_, w)| !(w.is_finite() && **w > 0.0)) {
             return Err(format!("widths_m.{k} must be positive, got {w}"));
         }
+        if let Some((k, f)) = self.min_width_factors.iter().find(|(_, f)| !(f.is_finite() && (1.0..=10.0).contains(*f)))
+        {
+            return Err(format!(
+                "min_width_factors.{k} must be between 1 and 10 (times min_printed_width_mm), got {f}"
+            ));
+        }
         Ok(())
     }
 }
@@ -230,6 +242,7 @@ fn class(name: &str, kind: FeatureKind, color: &str, tags: &[&str]) -> FeatureCl
         indent_mm: d_indent(),
         width_m: d_width(),
         widths_m: Default::default(),
+        min_width_factors: Default::default(),
         min_printed_width_mm: d_min_printed_width(),
         fit_offset_mm: None,
         min_area_mm2: d_min_area(),

@@ -123,6 +123,7 @@ impl Title {
             indent_mm: 0.6,
             width_m: 0.0,
             widths_m: Default::default(),
+            min_width_factors: Default::default(),
             min_printed_width_mm: 0.8,
             fit_offset_mm: None,
             min_area_mm2: 0.0,
