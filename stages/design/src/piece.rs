@@ -189,6 +189,9 @@ pub(crate) fn build(ctx: &Ctx, piece: &Piece, footprint: &MultiPolygon<f64>) -> 
     if ex.solid.triangles.is_empty() {
         return Ok(Built::default());
     }
+    if piece.layer > 0 && !plate && ex.islands.len() > 1 {
+        return build_apart(ctx, piece, ex.islands, ex.crumbs);
+    }
     let (solid, r, mut problem) = finish(ex.solid);
     if !ex.left_out.is_empty() {
         let note = format!("{} island(s) left out: {}", ex.left_out.len(), ex.left_out.join("; "));
@@ -229,6 +232,28 @@ pub(crate) fn build(ctx: &Ctx, piece: &Piece, footprint: &MultiPolygon<f64>) -> 
     }
     let not_engraved = label_note.map(|n| SkippedPiece { code: d.code.clone(), reason: n }).into_iter().collect();
     Ok(Built { pieces: vec![(d, problem)], not_engraved, not_shelled, crumbs: ex.crumbs })
+}
+
+/// A layer piece whose footprint fell into several bodies where segment
+/// did not foresee it (the offset or a pinch parted it): one piece per body,
+/// the largest keeping the code, the others `CODE-2`, `CODE-3`, … in
+/// order of area, each engraved on its own, as a piece is one body.
+fn build_apart(ctx: &Ctx, piece: &Piece, mut islands: Vec<Polygon<f64>>, crumbs: usize) -> Result<Built, DesignError> {
+    islands.sort_by(|a, b| b.unsigned_area().total_cmp(&a.unsigned_area()));
+    let areas: Vec<String> = islands.iter().map(|q| format!("{:.3}", q.unsigned_area())).collect();
+    tracing::debug!(piece = %piece.code, bodies = %areas.join(" "), "one piece per body");
+    let mut all = Built { crumbs, ..Built::default() };
+    for (k, island) in islands.into_iter().enumerate() {
+        let mut one = piece.clone();
+        if k > 0 {
+            one.code = format!("{}-{}", piece.code, k + 1);
+        }
+        let b = build(ctx, &one, &MultiPolygon(vec![island]))?;
+        all.pieces.extend(b.pieces);
+        all.not_engraved.extend(b.not_engraved);
+        all.crumbs += b.crumbs;
+    }
+    Ok(all)
 }
 
 /// The solid base piece `d` as a shell on its pillars, with the notes on
