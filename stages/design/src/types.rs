@@ -76,7 +76,6 @@ pub struct DesignParams {
     /// The thinnest wall of base (mm) left at the terrain between two beds;
     /// beds closer than that merge into one. Only with a fit offset (without
     /// one the beds are the layers' areas).
-    #[serde(default = "d_min_bed_wall")]
     pub min_bed_wall_mm: f64,
     /// How piece codes are engraved into the bottoms; `None`: not at all.
     pub labels: Option<LabelParams>,
@@ -85,10 +84,6 @@ pub struct DesignParams {
     /// The title plate's layer and text, if the model has one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub title: Option<TitlePlate>,
-}
-
-fn d_min_bed_wall() -> f64 {
-    1.2
 }
 
 /// What the title plate says and how it is engraved.

@@ -4,15 +4,14 @@
 
 mod common;
 
-use common::world::params;
+use common::world::{params, stages};
 use geo_types::MultiPolygon;
 use landscaper_design::{check, design, Designed, Surface, TinSurface};
-use landscaper_mark::{mark, MarkParams};
 use landscaper_model::config::Bed;
 use landscaper_model::{NoProgress, Terrain};
-use landscaper_segment::{run, SegParams, SegmentOutput};
+use landscaper_segment::SegmentOutput;
 use landscaper_triangulate::synthetic::{bumpy, grid, rect, terrain};
-use landscaper_triangulate::{triangulate, TriParams, Triangulated};
+use landscaper_triangulate::Triangulated;
 
 /// A lake (indent 1 mm) with two woods to its east: one 1.0 mm away, one
 /// 2.0 mm away. With a 0.4 mm offset the beds reach 0.2 mm beyond each, so
@@ -30,11 +29,7 @@ fn walls_world() -> (Terrain, Triangulated, SegmentOutput) {
             (2, mp(rect(42.0, 55.0, 60.0, 80.0))),
         ],
     );
-    let tri = triangulate(&t, &TriParams::default(), &NoProgress).unwrap();
-    let m = mark(&t, &tri, &MarkParams::default(), &NoProgress).unwrap();
-    let sp = SegParams { bed: Bed::Rectangle([200.0, 250.0]), rotations: 3, translations: 3, ..SegParams::default() };
-    let seg = run(&t, &tri, &m, &sp, &NoProgress).unwrap();
-    (t, tri, seg)
+    stages(t, Bed::Rectangle([200.0, 250.0]))
 }
 
 /// The upward faces of the base pieces, as triangles of points.
@@ -95,7 +90,6 @@ fn walls_thinner_than_the_minimum_merge_the_beds() {
     let (t, tri, seg) = walls_world();
     let tin = TinSurface::new(&tri.mesh);
     let p = params(0.4);
-    assert_eq!(p.min_bed_wall_mm, 1.2, "the default minimum wall");
     let d = design(&t, &tri, &seg, &p, &NoProgress).unwrap();
     for piece in &d.pieces {
         let r = check(&piece.solid);

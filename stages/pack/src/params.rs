@@ -80,7 +80,6 @@ pub struct PackParams {
     pub filament_margin: f64,
     /// Elephant's-foot compensation (mm) the session files ask the slicer
     /// for: each piece's first layer inset by this much. 0: not set.
-    #[serde(default)]
     pub elephant_foot_mm: f64,
 }
 

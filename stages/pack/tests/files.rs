@@ -144,11 +144,19 @@ fn assembly_png_renders() {
     assert!(assembly_png("not svg").is_err());
 }
 
-#[test]
-fn prusa_slicer_slices_a_session() {
+/// Whether prusa-slicer runs; if not, `what` is reported as skipped (a
+/// failure in CI).
+fn slicer_found(what: &str) -> bool {
     let found = std::process::Command::new("prusa-slicer").arg("--help").env("QT_QPA_PLATFORM", "offscreen").output();
     if found.is_err() {
-        landscaper_model::skip("prusa-slicer is not on PATH: the slicing test");
+        landscaper_model::skip(&format!("prusa-slicer is not on PATH: {what}"));
+    }
+    found.is_ok()
+}
+
+#[test]
+fn prusa_slicer_slices_a_session() {
+    if !slicer_found("the slicing test") {
         return;
     }
     let d = designed(vec![
@@ -239,9 +247,7 @@ fn first_layer_width(gcode: &str) -> f64 {
 
 #[test]
 fn the_session_file_asks_the_slicer_for_elephant_foot_compensation() {
-    let found = std::process::Command::new("prusa-slicer").arg("--help").env("QT_QPA_PLATFORM", "offscreen").output();
-    if found.is_err() {
-        landscaper_model::skip("prusa-slicer is not on PATH: the elephant's-foot test");
+    if !slicer_found("the elephant's-foot test") {
         return;
     }
     let d = designed(vec![flat("A", "base", "PLA", vec![rect(0.0, 0.0, 30.0, 20.0)], 2.0)]);

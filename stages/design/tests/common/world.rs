@@ -114,7 +114,7 @@ pub fn crumb_world() -> (Terrain, Triangulated, SegmentOutput) {
 }
 
 /// Triangulate, mark and segment a test terrain (3 × 3 configurations, so the tests stay fast).
-fn stages(t: Terrain, bed: Bed) -> (Terrain, Triangulated, SegmentOutput) {
+pub fn stages(t: Terrain, bed: Bed) -> (Terrain, Triangulated, SegmentOutput) {
     let tri = triangulate(&t, &TriParams::default(), &NoProgress).unwrap();
     let m = mark(&t, &tri, &MarkParams::default(), &NoProgress).unwrap();
     let sp = SegParams { bed, rotations: 3, translations: 3, ..SegParams::default() };
