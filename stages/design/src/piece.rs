@@ -325,12 +325,17 @@ pub(crate) struct Built {
 }
 
 /// Welds what a print file cannot tell apart (it stores single precision),
-/// rounds to what it stores, and checks exactly that: the solid, the
+/// rounds to what it stores, flips away the slivers that leaves
+/// ([`crate::kernel::sliver`]), and checks exactly that: the solid, the
 /// checker's report, and the mesh problem if there is one.
 fn finish(solid: Solid) -> (Solid, crate::MeshReport, Option<String>) {
     let mut solid = crate::kernel::weld::weld(&solid, crate::kernel::weld::WELD_MM);
     for v in &mut solid.vertices {
         *v = v.map(|c| c as f32 as f64);
+    }
+    let flips = crate::kernel::sliver::flip_slivers(&mut solid);
+    if flips > 0 {
+        tracing::debug!(flips, "flipped slivers the rounding to single precision left");
     }
     let r = crate::kernel::check::check(&solid);
     let closed = r.boundary_edges + r.non_manifold_edges + r.inconsistent_edges + r.degenerate_triangles == 0;

@@ -16,7 +16,7 @@ use crate::types::{DesignParams, DesignSummary, Designed, DesignedPiece, LayerSt
 use crate::DesignError;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 17;
+pub const VERSION: u32 = 18;
 
 /// The style of every segment layer, checked.
 fn styles<'a>(seg: &SegmentOutput, p: &'a DesignParams) -> Result<Vec<&'a LayerStyle>, DesignError> {

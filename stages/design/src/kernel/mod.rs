@@ -16,6 +16,7 @@ pub mod cut;
 pub mod footprint;
 pub mod measure;
 pub mod planar;
+pub mod sliver;
 pub mod solid;
 pub mod tin;
 pub mod weld;
