@@ -20,7 +20,7 @@ use crate::{PackError, PackParams};
 const ORDERS: [fn(&Prepared) -> f64; 3] = [|p| p.area, |p| p.box_area, |p| p.length];
 
 /// Format version of [`Packed`]; bump when the output changes.
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// A piece ready to pack: its packing data and its estimate.
 type Ready = (Prepared, PieceEstimate);

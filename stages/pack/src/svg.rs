@@ -469,7 +469,9 @@ impl Steps<'_> {
                 n(g.sw * 2.0)
             );
         }
-        // The dots first, so that no dot lies on a code's halo.
+        // The index under the codes, which its lines would cut; the dots
+        // before the codes, so that no dot lies on a code's halo.
+        self.index(o);
         for p in mine.iter().filter(|p| self.small.contains(p.code.as_str())) {
             let q = label_point(&p.footprint).0;
             let q = f(q[0], q[1]);
@@ -479,7 +481,6 @@ impl Steps<'_> {
             let (c, r) = label_point(&p.footprint);
             text(o, f(c[0], c[1]), font_size(&p.code, r, LEGIBLE * unit, 4.0 * unit), "black", &p.code);
         }
-        self.index(o);
         o.push_str("</g>\n");
     }
 
