@@ -9,7 +9,7 @@
 //! * [`OSM_FILE`]: OpenStreetMap XML with a lake, a river and a stream, two
 //!   forests (one a multipolygon with a clearing), meadows, a park, a village
 //!   with its streets and houses, a valley road, a forest track, a footpath
-//!   and a railway;
+//!   over a footbridge, and a railway with a tunnel;
 //! * [`CONFIG_FILE`]: the model config, reading both by relative paths.
 //!
 //! The region ([`REGION_BBOX`], about 2.5 × 1.8 km) is placed in the Bernese

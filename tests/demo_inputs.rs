@@ -18,16 +18,17 @@ use landscaper_model::{Config, NoProgress};
 
 /// Objects per default feature class (for path classes: the lines that make
 /// up the class's one buffered area).
-const EXPECTED: [(&str, u64); 9] = [
+const EXPECTED: [(&str, u64); 10] = [
     ("water", 1),
+    ("sea", 0),
     ("forest", 2),
     ("grass", 5),
     ("residential", 1),
     ("buildings", 72),
     ("roads", 6),
-    ("paths", 1),
+    ("paths", 3),
     ("waterways", 2),
-    ("railways", 1),
+    ("railways", 2),
 ];
 
 fn read(dir: &Path, name: &str) -> Vec<u8> {
@@ -165,7 +166,7 @@ fn osm_reads_cleanly_and_houses_stand_apart() {
             _ => None,
         })
         .collect();
-    assert_eq!(lines.len(), 10, "river, stream, railway, road, 4 streets, track, path");
+    assert_eq!(lines.len(), 14, "river, stream, railway (3 ways), road, 4 streets, track, path (3 ways)");
     for h in &houses {
         for (l, half) in &lines {
             let d = Euclidean.distance(l, &h.0[0]);
@@ -201,8 +202,15 @@ fn ingest_classifies_every_default_class() {
     let got: BTreeMap<&str, u64> = s.classes.iter().map(|(k, c)| (k.as_str(), c.sources)).collect();
     let want: BTreeMap<&str, u64> = EXPECTED.into_iter().collect();
     assert_eq!(got, want);
-    for (name, c) in &s.classes {
-        assert!(c.skipped.is_empty(), "{name}: {:?}", c.skipped);
+    for (name, c) in s.classes.iter().filter(|(n, _)| *n != "sea") {
+        let tunnel = name == "railways";
+        let skipped: Vec<_> =
+            c.skipped.iter().filter(|(k, _)| !(tunnel && *k == landscaper_ingest::UNDERGROUND)).collect();
+        assert!(skipped.is_empty(), "{name}: {:?}", c.skipped);
         assert!(c.areas > 0 && c.area_mm2 > 0.0, "{name}: {c:?}");
     }
+    // The railway's tunnel is left out; the footbridge's deck is cut out of the river.
+    assert_eq!(s.classes["railways"].skipped[landscaper_ingest::UNDERGROUND], 1);
+    assert_eq!(s.classes["waterways"].under_decks, 1);
+    assert_eq!(s.classes["sea"].areas, 0, "the demo has no sea");
 }

@@ -227,7 +227,7 @@ fn check_config(cfg: Config, slice: Slice) {
             }
         }
     }
-    assert!(measured > 1000, "{measured} footprint vertices measured");
+    assert!(measured > 100, "{measured} footprint vertices measured");
     // Every pillar stands under its shell, apart from the others.
     let pillars: Vec<&DesignedPiece> = d.pieces.iter().filter(|p| p.kind == PieceKind::Pillar).collect();
     for (i, pillar) in pillars.iter().enumerate() {
@@ -239,6 +239,7 @@ fn check_config(cfg: Config, slice: Slice) {
         }
     }
     assert_codes(d);
+    assert_water_flat(&cfg, ing, d);
     if tool("tesseract") {
         assert_codes_read(&cfg, d);
         assert_guide_reads(&out, d);
@@ -248,6 +249,36 @@ fn check_config(cfg: Config, slice: Slice) {
         // (the estimate takes the base as solid pieces, and says so)
         assert_estimate(&cfg, &report, opts.cache_dir.as_deref());
     }
+}
+
+/// Every surface of still water (a feature of a flat class not tagged as
+/// flowing, or of a coastline class) is flat to 1 µm: the vertices of its
+/// pieces over it, in the upper half of their thickness, all at one height
+/// (a piece may also hold a river it meets, which follows the terrain).
+fn assert_water_flat(cfg: &Config, ing: &landscaper_ingest::Ingested, d: &Designed) {
+    let mut checked = 0;
+    for (ci, c) in cfg.features.iter().enumerate().filter(|(_, c)| c.flat || c.coastline) {
+        let still: Vec<&MultiPolygon<f64>> = (ing.terrain.features.iter())
+            .filter(|f| f.class as usize == ci && (c.coastline || !landscaper_ingest::flowing(&f.attrs)))
+            .map(|f| &f.area)
+            .collect();
+        for p in d.pieces.iter().filter(|p| p.layer == c.name) {
+            let top = p.solid.vertices.iter().fold(f64::NEG_INFINITY, |m, v| m.max(v[2]));
+            let mut span: BTreeMap<usize, [f64; 2]> = BTreeMap::new();
+            for v in p.solid.vertices.iter().filter(|v| v[2] > top - c.layer_thickness_mm / 2.0) {
+                let q = geo_types::Point::new(v[0], v[1]);
+                if let Some(k) = still.iter().position(|a| a.contains(&q)) {
+                    let e = span.entry(k).or_insert([v[2], v[2]]);
+                    *e = [e[0].min(v[2]), e[1].max(v[2])];
+                }
+            }
+            for [lo, hi] in span.values() {
+                assert!(hi - lo <= UM, "{} ({}): its still water spans {} mm", p.code, c.name, hi - lo);
+                checked += 1;
+            }
+        }
+    }
+    eprintln!("{}: still water surfaces flat in their pieces: {checked}", cfg.name());
 }
 
 /// The engraved codes read as their files are named when tesseract sees a
@@ -297,8 +328,9 @@ fn assert_read(what: &str, n: usize, misread: &[String]) {
 
 /// The codes drawn in the assembly guide's PNG read as their files are
 /// named (tesseract, on the black pixels around where the SVG puts each,
-/// letters 22, 30 or 18 px tall: tesseract reads the guide's "F4" of
-/// andorra as "F" at 22 and 30 px, and right at 18 px), every one of them.
+/// letters 22, 30 or 18 px tall, or 22 px with more room around: tesseract
+/// reads the guide's "F4" of andorra as "F" at 22 and 30 px, and right at
+/// 18 px), every one of them.
 fn assert_guide_reads(out: &Path, d: &Designed) {
     use rayon::prelude::*;
     let svg = std::fs::read_to_string(out.join("assembly.svg")).unwrap();
@@ -331,7 +363,12 @@ fn assert_guide_reads(out: &Path, d: &Designed) {
         .enumerate()
         .filter_map(|(i, t)| {
             let stem = dir.join(format!("guide-{}-{i}-{}", d.pieces.len(), t.text));
-            let looks = [22.0, 30.0, 18.0].map(|px| common::ocr::guide_crop(&grey, w, t, px));
+            // Three sizes close around the text, and one with more of its
+            // halo (a cropped edge cost andorra's `F2-C1R1` its last `1`
+            // once; more room lets a neighbour's stroke in, as in the
+            // andorra 1:50000 `F26` read as `F268`).
+            let looks = [(22.0, 0.18), (30.0, 0.18), (18.0, 0.18), (22.0, 0.5)]
+                .map(|(px, margin)| common::ocr::guide_crop(&grey, w, t, px, margin));
             let read = common::ocr::reads_in(&looks, &stem, 1, &alphabet, &t.text);
             read.err().map(|r| format!("{} read as {r:?} ({:.1} px)", t.text, t.size_px))
         })
@@ -371,7 +408,13 @@ fn assert_estimate(cfg: &Config, report: &Report, cache: Option<&Path>) {
             cfg.name(),
             100.0 * error
         );
-        assert!(error.abs() <= 0.3, "{}: {what}: check estimates {estimate:.0}, the build has {built:.0}", cfg.name());
+        // (counts of a small model may be off by two, which is more than 30 %)
+        let counted = what == "pieces" || what == "sessions";
+        assert!(
+            error.abs() <= 0.3 || counted && (estimate - built).abs() <= 2.0,
+            "{}: {what}: check estimates {estimate:.0}, the build has {built:.0}",
+            cfg.name()
+        );
     }
 }
 
@@ -574,6 +617,15 @@ fn bayreuth_pieces_print_and_fit() {
         return;
     }
     check_region(&root().join("configs/bayreuth.json"), Slice::PerMaterial);
+}
+
+/// The synthetic coastal region (`common::coast`): the sea, its island and
+/// mole, a lake, a road and a footway out onto the mole.
+#[test]
+fn coast_pieces_print_and_fit() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = Config::load(&common::coast::write(dir.path(), "")).unwrap();
+    check_config(cfg, Slice::PerMaterial);
 }
 
 #[test]

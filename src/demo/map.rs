@@ -122,8 +122,14 @@ fn transport(b: &mut OsmBuilder) -> Lines {
     for (c, name) in cross.iter().zip(["Mill Lane", "Church Lane", "School Lane"]) {
         b.way(c, &[("highway", "residential"), ("name", name)]);
     }
-    let rail = along(w, e, 50.0, |x| axis(x) - 70.0);
-    b.way(&rail, &[("railway", "narrow_gauge"), ("gauge", "1000"), ("name", "Valley Railway")]);
+    // The railway runs through a 200 m tunnel at the valley's west end
+    // (left out of the model: nothing of it shows).
+    let rail_tags = [("railway", "narrow_gauge"), ("gauge", "1000"), ("name", "Valley Railway")];
+    let rail = |x0: f64, x1: f64| along(x0, x1, 50.0, |x| axis(x) - 70.0);
+    b.way(&rail(w, 300.0), &rail_tags);
+    let tunnel = [rail_tags[0], rail_tags[1], rail_tags[2], ("tunnel", "yes"), ("layer", "-1")];
+    b.way(&rail(300.0, 500.0), &tunnel);
+    b.way(&rail(500.0, e), &rail_tags);
     let track = vec![
         [1700.0, road_y(1700.0)],
         at(1760.0, 220.0),
@@ -133,15 +139,22 @@ fn transport(b: &mut OsmBuilder) -> Lines {
         at(1180.0, 520.0),
     ];
     b.way(&track, &[("highway", "track"), ("tracktype", "grade3")]);
+    // The footpath crosses the river on a footbridge (its deck shows over
+    // the water) and climbs to the lake.
     let path = vec![
         [1150.0, road_y(1150.0)],
+        at(1148.0, 20.0),
+        at(1146.0, -20.0),
         at(1140.0, -110.0),
         at(1060.0, -250.0),
         at(1120.0, -330.0),
         at(960.0, -420.0),
         lake_point(0.35, 1.15),
     ];
-    b.way(&path, &[("highway", "path"), ("sac_scale", "hiking")]);
+    let hiking = [("highway", "path"), ("sac_scale", "hiking")];
+    b.way(&path[..2], &hiking);
+    b.way(&path[1..3], &[("highway", "footway"), ("bridge", "yes"), ("layer", "1")]);
+    b.way(&path[2..], &hiking);
     Lines { road, street, cross, track, path }
 }
 

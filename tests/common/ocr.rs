@@ -206,14 +206,14 @@ pub fn drawn_texts(svg: &str, px_per_unit: f64, wanted: impl Fn(&str) -> bool) -
 /// The pixels around `d` in the guide's image (`w` wide, each pixel its
 /// brightest channel), resampled so the letters are `px_per_letter` tall
 /// and thresholded at [`BLACK`] (the codes are black on a white halo; the
-/// pieces' colours and outlines are lighter), on a white border.
-pub fn guide_crop(grey: &[u8], w: usize, d: &Drawn, px_per_letter: f64) -> Grey {
+/// pieces' colours and outlines are lighter), on a white border. The crop
+/// is the text's extent and `margin` cap heights more a side, of its halo.
+pub fn guide_crop(grey: &[u8], w: usize, d: &Drawn, px_per_letter: f64, margin: f64) -> Grey {
     let h = grey.len() / w;
     let cap = 0.7 * d.size_px;
-    // the text's extent (advance one cap height, cell 2/3 of it) and a
-    // little of its white halo around the strokes
+    // the text's extent: advance one cap height, cell 2/3 of it
     let n = d.text.chars().count() as f64;
-    let half = [((n - 1.0) + 2.0 / 3.0) * cap / 2.0 + 0.18 * cap, 0.68 * cap];
+    let half = [((n - 1.0) + 2.0 / 3.0) * cap / 2.0 + margin * cap, 0.68 * cap];
     let lo = [(d.centre[0] - half[0]).floor().max(0.0) as usize, (d.centre[1] - half[1]).floor().max(0.0) as usize];
     let hi = [((d.centre[0] + half[0]).ceil() as usize).min(w), ((d.centre[1] + half[1]).ceil() as usize).min(h)];
     let src = Grey { w, h, px: grey.to_vec() };

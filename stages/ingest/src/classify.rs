@@ -7,10 +7,11 @@
 use std::collections::BTreeMap;
 
 use geo::{Area, BooleanOps, Buffer, Orient};
-use geo_types::{Coord, LineString, MultiPolygon, Polygon};
+use geo_types::{Coord, LineString, MultiLineString, MultiPolygon, Polygon};
 use landscaper_model::{Feature, FeatureKind, Frame, ProgressSink, SourceRef, TagRule};
 use rayon::prelude::*;
 
+use crate::bridges::{self, Deck};
 use crate::error::IngestError;
 use crate::osm::{self, ObjKind, OsmGeometry, OsmObject, ReadOptions};
 use crate::output::ClassSummary;
@@ -85,35 +86,161 @@ fn source(o: &OsmObject) -> SourceRef {
 }
 
 const KEPT_ATTRS: [&str; 6] = ["building", "height", "building:levels", "roof:shape", "min_height", "name"];
+/// What a flat class keeps: its level and whether it flows.
+const WATER_ATTRS: [&str; 4] = ["ele", "water", "waterway", "name"];
 
-/// Sorts objects into classes and turns them into features in model mm.
+/// What classification hands on.
+pub(crate) struct Classified {
+    /// The features, by class.
+    pub features: Vec<Feature>,
+    /// Per class.
+    pub summaries: BTreeMap<String, ClassSummary>,
+    /// The coastline inside the region (model mm), if a class draws the sea.
+    pub coast: Vec<LineString<f64>>,
+    /// Coastline chains that end inside the region, left out.
+    pub open_coast: u64,
+}
+
+/// What turning objects into features needs besides the objects.
+struct Ctx<'a> {
+    crs: Crs,
+    frame: &'a Frame,
+    region: &'a Polygon<f64>,
+    region_mp: MultiPolygon<f64>,
+    /// Whether a region no coastline touches is sea.
+    all_sea: bool,
+    /// The bridge decks of every path class.
+    decks: Vec<Deck>,
+    /// The rivers mapped as areas (flowing water of a flat class): the
+    /// centrelines of `waterway` classes are left out inside them.
+    rivers: MultiPolygon<f64>,
+}
+
+impl Ctx<'_> {
+    /// A lon/lat point in model mm.
+    fn to_model(&self, c: Coord<f64>) -> Coord<f64> {
+        let (x, y) = self.crs.from_lonlat(c.x, c.y);
+        let [x, y] = self.frame.to_model(x, y);
+        Coord { x, y }
+    }
+
+    /// Path object `o` of class `c` (whose first key is `key`) buffered to
+    /// its outline width and `grow` (mm) more a side, in model mm; `None` if
+    /// it is no line.
+    fn buffer(&self, o: &OsmObject, key: &str, c: &ClassSelect, grow: f64) -> Option<MultiPolygon<f64>> {
+        let OsmGeometry::Line(ls) = &o.geometry else {
+            return None;
+        };
+        let ls = LineString::new(ls.coords().map(|c| self.to_model(*c)).collect());
+        // A river's centreline is drawn by its area where that is mapped.
+        let lines = if key == "waterway" && !self.rivers.0.is_empty() {
+            self.rivers.clip(&MultiLineString(vec![ls]), true)
+        } else {
+            MultiLineString(vec![ls])
+        };
+        if lines.0.is_empty() {
+            return Some(MultiPolygon(vec![]));
+        }
+        let w = crate::widths::outline_mm(o, key, c, self.frame);
+        let style = geo::algorithm::buffer::BufferStyle::new(w / 2.0 + grow)
+            .line_join(geo::algorithm::buffer::LineJoin::Round(ARC_STEP_RAD))
+            .line_cap(geo::algorithm::buffer::LineCap::Round(ARC_STEP_RAD));
+        let b = lines.buffer_with_style(style);
+        (!b.0.is_empty()).then_some(b)
+    }
+}
+
+/// The flowing water mapped as areas in the flat classes (riverbanks,
+/// `water=river`), in model mm, unioned.
+fn rivers(p: &IngestParams, members: &[Vec<&OsmObject>], ctx: &Ctx) -> MultiPolygon<f64> {
+    let mut polys = Vec::new();
+    for objs in p.classes.iter().zip(members).filter(|(c, _)| c.flat).map(|(_, objs)| objs) {
+        for o in objs {
+            let attrs: BTreeMap<String, String> =
+                WATER_ATTRS.iter().filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string()))).collect();
+            if let (OsmGeometry::Area(mp), true) = (&o.geometry, crate::water::flowing(&attrs)) {
+                polys.extend(map_mp(mp, &|q| ctx.to_model(q)).0);
+            }
+        }
+    }
+    geo::unary_union(polys.iter())
+}
+
+/// How much wider than its way a deck reaches for its class's network, so
+/// that the deck cut out of what lies under it follows the network's own
+/// outline along its sides (mm).
+const DECK_REACH_MM: f64 = 0.05;
+
+/// The bridge decks of the path classes' members: each bridge's outline,
+/// a little wider, within its class's closed network.
+fn decks(
+    p: &IngestParams,
+    members: &[Vec<&OsmObject>],
+    rules: &[Rules],
+    networks: &[Option<Network>],
+    ctx: &Ctx,
+) -> Vec<Deck> {
+    let mut out = Vec::new();
+    for (ci, (c, objs)) in p.classes.iter().zip(members).enumerate() {
+        let Some(net) = &networks[ci] else { continue };
+        let key = rules[ci].0.first().map(|r| r.key.clone()).unwrap_or_default();
+        for o in objs.iter().filter(|o| bridges::is_bridge(o)) {
+            let deck = ctx.buffer(o, &key, c, DECK_REACH_MM).map(|b| b.intersection(&net.all));
+            out.extend(deck.and_then(|b| Deck::new(ci, o, b)));
+        }
+    }
+    out
+}
+
+/// Sorts objects into classes and turns them into features in model mm;
+/// `all_sea` says whether a region no coastline touches is sea.
 pub(crate) fn classify(
     p: &IngestParams,
     objects: &[OsmObject],
-    crs: Crs,
-    frame: &Frame,
+    (crs, frame): (Crs, &Frame),
     region: &Polygon<f64>,
+    all_sea: bool,
     progress: &dyn ProgressSink,
-) -> (Vec<Feature>, BTreeMap<String, ClassSummary>) {
+) -> Classified {
     let rules: Vec<Rules> =
         p.classes.iter().map(|c| (TagRule::parse_all(&c.tags), TagRule::parse_all(&c.exclude))).collect();
-    let region_mp = MultiPolygon(vec![region.clone()]);
     let mut summaries: BTreeMap<String, ClassSummary> =
         p.classes.iter().map(|c| (c.name.clone(), ClassSummary::default())).collect();
     let members = sort_into_classes(p, objects, &rules, &mut summaries, progress);
-    let to_model = |c: Coord<f64>| {
-        let (x, y) = crs.from_lonlat(c.x, c.y);
-        let [x, y] = frame.to_model(x, y);
-        Coord { x, y }
-    };
-    let results: Vec<(Vec<Feature>, ClassSummary)> = p
-        .classes
-        .par_iter()
-        .zip(members.par_iter())
+    let region_mp = MultiPolygon(vec![region.clone()]);
+    let mut ctx = Ctx { crs, frame, region, region_mp, all_sea, decks: Vec::new(), rivers: MultiPolygon(vec![]) };
+    ctx.rivers = rivers(p, &members, &ctx);
+    let mut networks: Vec<Option<Network>> = (p.classes.par_iter().zip(members.par_iter()).enumerate())
+        .map(|(ci, (c, objs))| (c.kind == FeatureKind::Path).then(|| network(c, objs, &rules[ci].0, &ctx)))
+        .collect();
+    ctx.decks = decks(p, &members, &rules, &networks, &ctx);
+    let mut coast = Vec::new();
+    let mut open_coast = 0;
+    let results: Vec<(Vec<Feature>, ClassSummary)> = (p.classes.par_iter().zip(members.par_iter()))
+        .zip(networks.par_iter_mut())
         .enumerate()
-        .map(|(ci, (c, objs))| match c.kind {
-            FeatureKind::Area | FeatureKind::Building => area_features(ci, c, objs, &to_model, &region_mp),
-            FeatureKind::Path => path_features(ci, c, objs, &rules[ci].0, &to_model, frame, &region_mp),
+        .map(|(ci, ((c, objs), net))| match c.kind {
+            FeatureKind::Area if c.coastline => {
+                let (f, s, sea) = sea_features(ci, c, objs, &ctx);
+                (f, s, Some(sea))
+            }
+            FeatureKind::Area | FeatureKind::Building => {
+                let (f, s) = area_features(ci, c, objs, &ctx);
+                (f, s, None)
+            }
+            FeatureKind::Path => {
+                let (f, s) = path_features(ci, net.take().expect("a path class has a network"), &ctx);
+                (f, s, None)
+            }
+        })
+        .collect::<Vec<_>>()
+        .into_iter()
+        .map(|(f, s, sea)| {
+            if let Some(sea) = sea {
+                coast.extend(sea.coast);
+                open_coast += sea.open_chains;
+            }
+            (f, s)
         })
         .collect();
     let mut features = Vec::new();
@@ -125,8 +252,11 @@ pub(crate) fn classify(
         }
         summaries.insert(c.name.clone(), s);
     }
-    (features, summaries)
+    Classified { features, summaries, coast, open_coast }
 }
+
+/// Why a river's centreline is not in its class.
+pub const IN_RIVER_AREA: &str = "inside its river's area (which draws it)";
 
 /// Why an underground or covered object is not in its class.
 pub const UNDERGROUND: &str = "underground or covered (tunnel, culvert, covered=yes)";
@@ -154,7 +284,7 @@ fn sort_into_classes<'o>(
                 (&o.geometry, c.kind),
                 (OsmGeometry::Area(_), FeatureKind::Area | FeatureKind::Building)
                     | (OsmGeometry::Line(_), FeatureKind::Path)
-            );
+            ) || (c.coastline && matches!(o.geometry, OsmGeometry::Line(_)));
             if fits && !c.underground && landscaper_model::is_underground(tags.iter().copied()) {
                 *summaries.get_mut(&c.name).unwrap().skipped.entry(UNDERGROUND.into()).or_insert(0) += 1;
                 taken = true;
@@ -164,6 +294,7 @@ fn sort_into_classes<'o>(
             } else {
                 let why = match c.kind {
                     FeatureKind::Path => "not a line",
+                    _ if c.coastline => "not a line (a coastline is a way)",
                     _ => "not an area",
                 };
                 *summaries.get_mut(&c.name).unwrap().skipped.entry(why.into()).or_insert(0) += 1;
@@ -176,21 +307,22 @@ fn sort_into_classes<'o>(
 
 /// One feature per area object of class `ci`, clipped to the region and
 /// made printable; too small or outside, it is counted as skipped.
-fn area_features(
-    ci: usize,
-    c: &ClassSelect,
-    objs: &[&OsmObject],
-    to_model: &(impl Fn(Coord<f64>) -> Coord<f64> + Sync),
-    region_mp: &MultiPolygon<f64>,
-) -> (Vec<Feature>, ClassSummary) {
+fn area_features(ci: usize, c: &ClassSelect, objs: &[&OsmObject], ctx: &Ctx) -> (Vec<Feature>, ClassSummary) {
+    let region_mp = &ctx.region_mp;
     let mut s = ClassSummary::default();
     let mut out = Vec::new();
     for o in objs {
         let OsmGeometry::Area(mp) = &o.geometry else {
             continue;
         };
-        let mp = map_mp(mp, to_model);
-        let clipped = mp.intersection(region_mp).orient(geo::orient::Direction::Default);
+        let mp = map_mp(mp, &|c| ctx.to_model(c));
+        let mut clipped = mp.intersection(region_mp).orient(geo::orient::Direction::Default);
+        if c.kind != FeatureKind::Building {
+            if let Some(cut) = bridges::under_decks(&clipped, ci, bridges::layer(o), &ctx.decks) {
+                clipped = cut.orient(geo::orient::Direction::Default);
+                s.under_decks += 1;
+            }
+        }
         let a = clipped.unsigned_area();
         if clipped.0.is_empty() {
             *s.skipped.entry("outside the region".into()).or_insert(0) += 1;
@@ -202,11 +334,12 @@ fn area_features(
         }
         let clipped = printable_width(clipped, c, region_mp, &mut s);
         let a = clipped.unsigned_area();
-        let attrs = KEPT_ATTRS
-            .iter()
-            .filter(|_| c.kind == FeatureKind::Building)
-            .filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string())))
-            .collect();
+        let kept: &[&str] = match c.kind {
+            FeatureKind::Building => &KEPT_ATTRS,
+            _ if c.flat => &WATER_ATTRS,
+            _ => &[],
+        };
+        let attrs = kept.iter().filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string()))).collect();
         s.areas += 1;
         s.sources += 1;
         s.area_mm2 += a;
@@ -215,42 +348,100 @@ fn area_features(
     (out, s)
 }
 
-/// The lines of path class `ci` (selected by `include`) buffered to their
-/// width, unioned and clipped to the region: at most one feature.
-fn path_features(
+/// The sea bounded by the coastline ways of class `ci`: at most one feature.
+fn sea_features(
     ci: usize,
     c: &ClassSelect,
     objs: &[&OsmObject],
-    include: &[TagRule],
-    to_model: &(impl Fn(Coord<f64>) -> Coord<f64> + Sync),
-    frame: &Frame,
-    region_mp: &MultiPolygon<f64>,
-) -> (Vec<Feature>, ClassSummary) {
+    ctx: &Ctx,
+) -> (Vec<Feature>, ClassSummary, crate::sea::Sea) {
+    let ways: Vec<LineString<f64>> = objs
+        .iter()
+        .filter_map(|o| match &o.geometry {
+            OsmGeometry::Line(l) => Some(l.clone()),
+            _ => None,
+        })
+        .collect();
+    let chains: Vec<LineString<f64>> = crate::sea::chains(ways)
+        .into_iter()
+        .map(|l| LineString::new(l.coords().map(|c| ctx.to_model(*c)).collect()))
+        .collect();
+    let sea = crate::sea::sea(&chains, ctx.region, ctx.all_sea);
     let mut s = ClassSummary::default();
     let mut out = Vec::new();
+    if !sea.area.0.is_empty() {
+        let mut area = sea.area.clone();
+        if let Some(cut) = bridges::under_decks(&area, ci, 0, &ctx.decks) {
+            area = cut.orient(geo::orient::Direction::Default);
+            s.under_decks += 1;
+        }
+        let area = printable_width(area, c, &ctx.region_mp, &mut s);
+        s.areas = area.0.len() as u64;
+        s.sources = objs.len() as u64;
+        s.area_mm2 = area.unsigned_area();
+        out.push(Feature {
+            class: ci as u16,
+            area,
+            sources: objs.iter().map(|o| source(o)).collect(),
+            attrs: BTreeMap::new(),
+        });
+    }
+    (out, s, sea)
+}
+
+/// The lines of a path class, buffered to their widths, unioned per layer
+/// and closed (gaps and islands narrower than the class's minimum outline
+/// go, so dual carriageways merge).
+struct Network {
+    by_layer: BTreeMap<i32, MultiPolygon<f64>>,
+    /// All layers together.
+    all: MultiPolygon<f64>,
+    sources: Vec<SourceRef>,
+    summary: ClassSummary,
+}
+
+/// The network of path class `c` (selected by `include`).
+fn network(c: &ClassSelect, objs: &[&OsmObject], include: &[TagRule], ctx: &Ctx) -> Network {
+    let mut summary = ClassSummary::default();
     let key = include.first().map(|r| r.key.clone()).unwrap_or_default();
-    let mut pieces = Vec::new();
+    let mut pieces: BTreeMap<i32, Vec<Polygon<f64>>> = BTreeMap::new();
     let mut sources = Vec::new();
     for o in objs {
-        let OsmGeometry::Line(ls) = &o.geometry else {
+        let Some(b) = ctx.buffer(o, &key, c, 0.0) else {
+            *summary.skipped.entry("degenerate line".into()).or_insert(0) += 1;
             continue;
         };
-        let ls = LineString::new(ls.coords().map(|c| to_model(*c)).collect());
-        let w = crate::widths::outline_mm(o, &key, c, frame);
-        let style = geo::algorithm::buffer::BufferStyle::new(w / 2.0)
-            .line_join(geo::algorithm::buffer::LineJoin::Round(ARC_STEP_RAD))
-            .line_cap(geo::algorithm::buffer::LineCap::Round(ARC_STEP_RAD));
-        let b = ls.buffer_with_style(style);
         if b.0.is_empty() {
-            *s.skipped.entry("degenerate line".into()).or_insert(0) += 1;
+            *summary.skipped.entry(IN_RIVER_AREA.into()).or_insert(0) += 1;
             continue;
         }
-        pieces.extend(b.0);
+        pieces.entry(bridges::layer(o)).or_default().extend(b.0);
         sources.push(source(o));
     }
-    if !pieces.is_empty() {
-        let union = geo::unary_union(pieces.iter());
-        let clipped = union.intersection(region_mp).orient(geo::orient::Direction::Default);
+    let by_layer: BTreeMap<i32, MultiPolygon<f64>> =
+        pieces.into_iter().map(|(l, p)| (l, close(&geo::unary_union(p.iter()), c.min_outline_mm / 2.0))).collect();
+    let all = geo::unary_union(by_layer.values().flat_map(|m| m.0.iter()));
+    Network { by_layer, all, sources, summary }
+}
+
+/// Path class `ci`'s network cut under the bridges of higher layers and
+/// clipped to the region: at most one feature.
+fn path_features(ci: usize, net: Network, ctx: &Ctx) -> (Vec<Feature>, ClassSummary) {
+    let Network { by_layer, sources, summary: mut s, .. } = net;
+    let mut out = Vec::new();
+    let mut parts = Vec::new();
+    for (layer, union) in by_layer {
+        match bridges::under_decks(&union, ci, layer, &ctx.decks) {
+            Some(cut) => {
+                s.under_decks += 1;
+                parts.extend(cut.0);
+            }
+            None => parts.extend(union.0),
+        }
+    }
+    if !parts.is_empty() {
+        let union = geo::unary_union(parts.iter());
+        let clipped = union.intersection(&ctx.region_mp).orient(geo::orient::Direction::Default);
         let a = clipped.unsigned_area();
         if !clipped.0.is_empty() && a > 0.0 {
             s.areas = clipped.0.len() as u64;
@@ -262,6 +453,17 @@ fn path_features(
         }
     }
     (out, s)
+}
+
+/// `mp` closed by `r`: grown by `r` and shrunk back, so that gaps and holes
+/// narrower than 2 `r` fill and inner corners round (by `r`).
+fn close(mp: &MultiPolygon<f64>, r: f64) -> MultiPolygon<f64> {
+    use geo::algorithm::buffer::{BufferStyle, LineJoin};
+    if r <= 0.0 || mp.0.is_empty() {
+        return mp.clone();
+    }
+    let grown = mp.buffer_with_style(BufferStyle::new(r).line_join(LineJoin::Round(ARC_STEP_RAD)));
+    grown.buffer_with_style(BufferStyle::new(-r).line_join(LineJoin::Round(ARC_STEP_RAD)))
 }
 
 /// `area` (a feature of class `c`, clipped to the region) made at least the

@@ -11,6 +11,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+mod bridges;
 mod classify;
 pub mod dem;
 mod error;
@@ -19,13 +20,16 @@ pub mod osm;
 mod output;
 mod params;
 pub mod proj;
+mod sea;
 mod stage;
 mod title;
+mod water;
 mod widths;
 
-pub use classify::UNDERGROUND;
+pub use classify::{IN_RIVER_AREA, UNDERGROUND};
 pub use error::IngestError;
 pub use geojson::{geojson, multipolygon as geojson_multipolygon};
 pub use output::{summary, ClassSummary, IngestSummary, Ingested};
 pub use params::{backends, ClassSelect, IngestParams};
 pub use stage::{run, VERSION};
+pub use water::flowing;

@@ -27,6 +27,10 @@ pub struct ClassSummary {
     /// See `thin_parts`.
     #[serde(default)]
     pub thin_mm2: f64,
+    /// Features (or layers of a path class) cut under a bridge deck of
+    /// another class.
+    #[serde(default)]
+    pub under_decks: u64,
 }
 
 /// The ingest summary in `report.json`.
@@ -68,6 +72,9 @@ pub struct IngestSummary {
     pub osm: BTreeMap<String, u64>,
     /// OSM objects skipped or repaired while assembling, by reason.
     pub osm_issues: BTreeMap<String, u64>,
+    /// Water areas laid flat at their level (lakes, reservoirs, the sea).
+    #[serde(default)]
+    pub levelled: usize,
     /// Per class.
     pub classes: BTreeMap<String, ClassSummary>,
 }

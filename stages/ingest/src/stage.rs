@@ -13,7 +13,7 @@ use crate::params::IngestParams;
 use crate::proj::Crs;
 
 /// Bumped when ingest's output changes for the same inputs and parameters.
-pub const VERSION: u32 = 7;
+pub const VERSION: u32 = 8;
 
 /// Reads every DEM file (in parallel, each checked against the Earth's
 /// range) and mosaics them into one raster: tiles of one grid side by
@@ -63,7 +63,7 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
     // The datum is the lowest sample of the whole grid (margin included), so
     // that no interpolated height inside the region drops below the base.
     let datum = grid.data.data.iter().filter(|v| !v.is_nan()).fold(f64::INFINITY, |m, v| m.min(*v as f64));
-    let frame = Frame {
+    let mut frame = Frame {
         epsg: crs.epsg(),
         origin: [rb.min().x, rb.min().y],
         scale,
@@ -71,12 +71,29 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
         datum_m: datum,
         base_mm: p.base_mm,
     };
-    let heights = height_grid(&grid.data, &frame, grid.x0, grid.y1, grid.spacing);
     let region = to_model_polygon(&region_map, &frame);
 
-    let (objects, osm_counts, osm_issues) = read_osm(p, progress)?;
+    let (objects, osm_counts, mut osm_issues) = read_osm(p, progress)?;
     progress.phase("classifying", objects.len() as u64);
-    let (mut features, mut classes) = classify(p, &objects, crs, &frame, &region, progress);
+    // A region no coastline touches is sea if the DEM is at sea level throughout.
+    let all_sea = elevation_m[1] <= 0.0;
+    let c = classify(p, &objects, (crs, &frame), &region, all_sea, progress);
+    let (mut features, mut classes) = (c.features, c.summaries);
+    if features.iter().any(|f| p.classes[f.class as usize].coastline) {
+        // The sea lies at 0 m, which must not be below the base.
+        frame.datum_m = frame.datum_m.min(0.0);
+    }
+    if c.open_coast > 0 {
+        tracing::warn!(
+            chains = c.open_coast,
+            "OSM: coastline that ends inside the region (an extract that cuts it, or a broken coastline) \
+             was left out; the sea it bounds is modelled as land"
+        );
+        osm_issues.insert("skipped: coastline ending inside the region".into(), c.open_coast);
+    }
+    let mut heights = height_grid(&grid.data, &frame, grid.x0, grid.y1, grid.spacing);
+    progress.phase("levelling water", 1);
+    let levelled = crate::water::level_water(&mut heights, &features, &p.classes, &c.coast, (&frame, p.coast_band_m));
     if let Some(size) = p.title_plate_mm {
         add_title(p, &mut features, &mut classes, &region, &heights, size)?;
     }
@@ -100,6 +117,7 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
         max_z_mm,
         osm: osm_counts,
         osm_issues,
+        levelled,
         classes,
     };
     let terrain =

@@ -71,8 +71,9 @@ fn tunnels_culverts_and_covered_ways_are_left_out_and_counted() {
     }
     let roads = area(&i, "roads");
     // 6 m wide at 1:10000 is 0.6 mm, widened to the 0.8 mm printed minimum
-    // plus the 0.4 mm clearance: 1.2 mm × about 82 mm, twice.
-    assert!(roads > 2.0 * 1.2 * 78.0 && roads < 2.0 * 1.2 * 86.0, "{roads} mm² of roads");
+    // times 1.2 (a residential street) plus the 0.4 mm clearance: 1.36 mm ×
+    // about 82 mm, twice.
+    assert!(roads > 2.0 * 1.36 * 80.0 && roads < 2.0 * 1.36 * 86.0, "{roads} mm² of roads");
 
     // A class that keeps them: the tunnel is a third road.
     let features = landscaper_model::default_feature_classes()

@@ -84,6 +84,19 @@ pub struct FeatureClass {
     /// (and counted), as nothing of them shows on the surface.
     #[serde(default)]
     pub underground: bool,
+    /// Areas only: the class's lines are coastlines (`natural=coastline`,
+    /// land on their left): the sea they bound inside the region becomes
+    /// this class's area, at 0 m, with the land within `coast_band_m` eased
+    /// down to it.
+    #[serde(default)]
+    pub coastline: bool,
+    /// Areas only: each area lies flat at one level, its `ele` tag or the
+    /// lowest terrain height on its shore, whichever is lower (water would
+    /// spill over a lower shore); the terrain under it is set to that level.
+    /// Areas tagged as flowing water (`water=river|stream|canal|…`,
+    /// `waterway=riverbank`) follow the terrain.
+    #[serde(default)]
+    pub flat: bool,
 }
 
 /// Whether an object with `tags` is underground or under cover: what a
@@ -186,6 +199,9 @@ impl FeatureClass {
         if self.name.is_empty() || !self.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
             return Err(format!("name `{}` must be non-empty ASCII letters, digits, `_` or `-`", self.name));
         }
+        if (self.coastline || self.flat) && self.kind != FeatureKind::Area {
+            return Err(format!("class `{}`: coastline and flat are for classes of kind area", self.name));
+        }
         if self.tags.is_empty() {
             return Err(format!("class `{}` selects nothing: give at least one tag rule", self.name));
         }
@@ -247,8 +263,14 @@ fn class(name: &str, kind: FeatureKind, color: &str, tags: &[&str]) -> FeatureCl
         fit_offset_mm: None,
         min_area_mm2: d_min_area(),
         underground: false,
+        coastline: false,
+        flat: false,
     }
 }
+
+/// The material of the default water classes: translucent, so the bed
+/// shows through as depth.
+pub const WATER_MATERIAL: &str = "translucent blue";
 
 /// The default feature classes, used when a config names none.
 pub fn default_feature_classes() -> Vec<FeatureClass> {
@@ -273,6 +295,22 @@ pub fn default_feature_classes() -> Vec<FeatureClass> {
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))
     .collect();
+    roads.min_width_factors = [
+        ("motorway", 2.4),
+        ("trunk", 2.2),
+        ("primary", 2.0),
+        ("secondary", 1.6),
+        ("tertiary", 1.4),
+        ("motorway_link", 1.4),
+        ("trunk_link", 1.4),
+        ("primary_link", 1.2),
+        ("unclassified", 1.2),
+        ("residential", 1.2),
+        ("living_street", 1.2),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect();
     let mut paths = class("paths", Path, "#c8a070", &["highway=footway|path|cycleway|bridleway|steps|pedestrian"]);
     paths.width_m = 2.0;
     paths.exclude = vec!["area=yes".into()];
@@ -282,13 +320,23 @@ pub fn default_feature_classes() -> Vec<FeatureClass> {
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))
         .collect();
+    waterways.min_width_factors =
+        [("river", 1.6), ("canal", 1.4)].into_iter().map(|(k, v)| (k.to_string(), v)).collect();
     let mut railways = class("railways", Path, "#555555", &["railway=rail|light_rail|narrow_gauge|tram"]);
     railways.width_m = 4.0;
     let mut buildings = class("buildings", Building, "#c0504d", &["building"]);
     buildings.exclude = vec!["building=no".into()];
     buildings.layer_thickness_mm = 1.5;
+    let mut water =
+        class("water", Area, "#3070c0", &["natural=water", "landuse=reservoir|basin", "waterway=riverbank", "water"]);
+    water.flat = true;
+    water.material = Some(WATER_MATERIAL.into());
+    let mut sea = class("sea", Area, "#2a64b4", &["natural=coastline"]);
+    sea.coastline = true;
+    sea.material = Some(WATER_MATERIAL.into());
     vec![
-        class("water", Area, "#3070c0", &["natural=water", "landuse=reservoir|basin", "waterway=riverbank", "water"]),
+        water,
+        sea,
         class("forest", Area, "#2e7d32", &["landuse=forest", "natural=wood"]),
         class(
             "grass",

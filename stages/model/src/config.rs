@@ -65,7 +65,7 @@ pub struct Config {
     pub features: Vec<FeatureClass>,
     /// Class names in order of precedence where features of different classes
     /// overlap (first wins). Empty: those of water, waterways, railways,
-    /// roads, paths, buildings, residential, grass, forest that exist, in
+    /// roads, paths, sea, buildings, residential, grass, forest that exist, in
     /// this order (water keeps its lakes whole, a thin river whose area
     /// cannot be printed shows as its waterway, roads and paths stay
     /// continuous through the areas they cross). Among classes not listed,
@@ -83,6 +83,11 @@ pub struct Config {
     /// each piece" is 0.8 here. A class may set its own.
     #[serde(default = "d_offset")]
     pub fit_offset_mm: f64,
+    /// How far inland (m) the land is eased down to the sea at 0 m (a DEM
+    /// puts the coastline metres above the sea: SRTM a median 6.5 m); 0
+    /// leaves a step at the shore.
+    #[serde(default = "d_coast_band")]
+    pub coast_band_m: f64,
     /// The thinnest wall of base (mm) kept between two neighbouring beds at
     /// the terrain; beds closer than that merge into one bed.
     #[serde(default = "d_min_bed_wall")]
@@ -111,8 +116,8 @@ pub struct Config {
 }
 
 /// The precedence of the default classes where they overlap.
-pub const DEFAULT_PRIORITIES: [&str; 9] =
-    ["water", "waterways", "railways", "roads", "paths", "buildings", "residential", "grass", "forest"];
+pub const DEFAULT_PRIORITIES: [&str; 10] =
+    ["water", "waterways", "railways", "roads", "paths", "sea", "buildings", "residential", "grass", "forest"];
 
 /// Input files. Relative paths resolve against the config file's directory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -406,6 +411,9 @@ fn d_base() -> f64 {
 fn d_min_bed_wall() -> f64 {
     1.2
 }
+fn d_coast_band() -> f64 {
+    100.0
+}
 fn d_offset() -> f64 {
     0.4
 }
@@ -625,6 +633,7 @@ impl Config {
             ("base_thickness_mm", self.base_thickness_mm),
             ("fit_offset_mm", self.fit_offset_mm),
             ("min_bed_wall_mm", self.min_bed_wall_mm),
+            ("coast_band_m", self.coast_band_m),
             ("printer.elephant_foot_mm", self.printer.elephant_foot_mm),
             ("min_overlap_mm2", self.min_overlap_mm2),
             ("printer.margin_mm", self.printer.margin_mm),

@@ -128,6 +128,8 @@ impl Title {
             fit_offset_mm: None,
             min_area_mm2: 0.0,
             underground: false,
+            coastline: false,
+            flat: false,
         }
     }
 
