@@ -256,12 +256,13 @@ fn check_config(cfg: Config, slice: Slice) {
 /// pieces over it, in the upper half of their thickness, all at one height
 /// (a piece may also hold a river it meets, which follows the terrain).
 fn assert_water_flat(cfg: &Config, ing: &landscaper_ingest::Ingested, d: &Designed) {
-    let mut checked = 0;
+    let (mut checked, mut waters) = (0, 0);
     for (ci, c) in cfg.features.iter().enumerate().filter(|(_, c)| c.flat || c.coastline) {
         let still: Vec<&MultiPolygon<f64>> = (ing.terrain.features.iter())
             .filter(|f| f.class as usize == ci && (c.coastline || !landscaper_ingest::flowing(&f.attrs)))
             .map(|f| &f.area)
             .collect();
+        waters += still.len();
         for p in d.pieces.iter().filter(|p| p.layer == c.name) {
             let top = p.solid.vertices.iter().fold(f64::NEG_INFINITY, |m, v| m.max(v[2]));
             let mut span: BTreeMap<usize, [f64; 2]> = BTreeMap::new();
@@ -279,6 +280,7 @@ fn assert_water_flat(cfg: &Config, ing: &landscaper_ingest::Ingested, d: &Design
         }
     }
     eprintln!("{}: still water surfaces flat in their pieces: {checked}", cfg.name());
+    assert!(waters == 0 || checked > 0, "{waters} still waters, none of them measured in a piece");
 }
 
 /// The engraved codes read as their files are named when tesseract sees a

@@ -89,6 +89,11 @@ const KEPT_ATTRS: [&str; 6] = ["building", "height", "building:levels", "roof:sh
 /// What a flat class keeps: its level and whether it flows.
 const WATER_ATTRS: [&str; 4] = ["ele", "water", "waterway", "name"];
 
+/// The tags of `o` among `keys`.
+fn kept_tags(o: &OsmObject, keys: &[&str]) -> BTreeMap<String, String> {
+    keys.iter().filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string()))).collect()
+}
+
 /// What classification hands on.
 pub(crate) struct Classified {
     /// The features, by class.
@@ -156,9 +161,7 @@ fn rivers(p: &IngestParams, members: &[Vec<&OsmObject>], ctx: &Ctx) -> MultiPoly
     let mut polys = Vec::new();
     for objs in p.classes.iter().zip(members).filter(|(c, _)| c.flat).map(|(_, objs)| objs) {
         for o in objs {
-            let attrs: BTreeMap<String, String> =
-                WATER_ATTRS.iter().filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string()))).collect();
-            if let (OsmGeometry::Area(mp), true) = (&o.geometry, crate::water::flowing(&attrs)) {
+            if let (OsmGeometry::Area(mp), true) = (&o.geometry, crate::water::flowing(&kept_tags(o, &WATER_ATTRS))) {
                 polys.extend(map_mp(mp, &|q| ctx.to_model(q)).0);
             }
         }
@@ -183,9 +186,14 @@ fn decks(
     let mut out = Vec::new();
     for (ci, (c, objs)) in p.classes.iter().zip(members).enumerate() {
         let Some(net) = &networks[ci] else { continue };
+        let ways: Vec<&&OsmObject> = objs.iter().filter(|o| bridges::is_bridge(o)).collect();
+        if ways.is_empty() {
+            continue;
+        }
+        let all = geo::unary_union(net.by_layer.values().flat_map(|m| m.0.iter()));
         let key = rules[ci].0.first().map(|r| r.key.clone()).unwrap_or_default();
-        for o in objs.iter().filter(|o| bridges::is_bridge(o)) {
-            let deck = ctx.buffer(o, &key, c, DECK_REACH_MM).map(|b| b.intersection(&net.all));
+        for o in ways {
+            let deck = ctx.buffer(o, &key, c, DECK_REACH_MM).map(|b| b.intersection(&all));
             out.extend(deck.and_then(|b| Deck::new(ci, o, b)));
         }
     }
@@ -339,7 +347,7 @@ fn area_features(ci: usize, c: &ClassSelect, objs: &[&OsmObject], ctx: &Ctx) -> 
             _ if c.flat => &WATER_ATTRS,
             _ => &[],
         };
-        let attrs = kept.iter().filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string()))).collect();
+        let attrs = kept_tags(o, kept);
         s.areas += 1;
         s.sources += 1;
         s.area_mm2 += a;
@@ -394,8 +402,6 @@ fn sea_features(
 /// go, so dual carriageways merge).
 struct Network {
     by_layer: BTreeMap<i32, MultiPolygon<f64>>,
-    /// All layers together.
-    all: MultiPolygon<f64>,
     sources: Vec<SourceRef>,
     summary: ClassSummary,
 }
@@ -420,8 +426,7 @@ fn network(c: &ClassSelect, objs: &[&OsmObject], include: &[TagRule], ctx: &Ctx)
     }
     let by_layer: BTreeMap<i32, MultiPolygon<f64>> =
         pieces.into_iter().map(|(l, p)| (l, close(&geo::unary_union(p.iter()), c.min_outline_mm / 2.0))).collect();
-    let all = geo::unary_union(by_layer.values().flat_map(|m| m.0.iter()));
-    Network { by_layer, all, sources, summary }
+    Network { by_layer, sources, summary }
 }
 
 /// Path class `ci`'s network cut under the bridges of higher layers and

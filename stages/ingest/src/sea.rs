@@ -104,7 +104,7 @@ fn valid(mp: MultiPolygon<f64>) -> MultiPolygon<f64> {
 
 /// The signed area of a closed ring (positive counter-clockwise).
 fn ring_area(r: &LineString<f64>) -> f64 {
-    r.lines().map(|l| l.start.x * l.end.y - l.end.x * l.start.y).sum::<f64>() / 2.0
+    Polygon::new(r.clone(), vec![]).signed_area()
 }
 
 /// The region's outer ring with its length along it, so points on it can

@@ -138,7 +138,8 @@ pub(crate) fn ease_to_coast(h: &mut HeightGrid, coast: &[LineString<f64>], z0: f
         let j1 = ((a.y.max(b.y) + r).ceil().max(0.0) as usize).min(h.ny - 1);
         for j in j0..=j1 {
             for i in i0..=i1 {
-                let d = segment_distance(Coord { x: i as f64, y: j as f64 }, a, b) * h.spacing;
+                let d = landscaper_geom::point_segment_distance([i as f64, j as f64], &[[a.x, a.y], [b.x, b.y]])
+                    * h.spacing;
                 let q = j * h.nx + i;
                 dist[q] = dist[q].min(d);
             }
@@ -155,14 +156,6 @@ pub(crate) fn ease_to_coast(h: &mut HeightGrid, coast: &[LineString<f64>], z0: f
 /// A model point in grid index units.
 fn index(h: &HeightGrid, p: Coord<f64>) -> Coord<f64> {
     Coord { x: (p.x - h.origin[0]) / h.spacing, y: (p.y - h.origin[1]) / h.spacing }
-}
-
-fn segment_distance(p: Coord<f64>, a: Coord<f64>, b: Coord<f64>) -> f64 {
-    let ab = b - a;
-    let len2 = ab.x * ab.x + ab.y * ab.y;
-    let t = if len2 > 0.0 { (((p - a).x * ab.x + (p - a).y * ab.y) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    let d = p - (a + ab * t);
-    d.x.hypot(d.y)
 }
 
 /// The samples (indices into `h.z`) at the corners of the cells `area`
