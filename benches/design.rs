@@ -67,6 +67,7 @@ fn main() {
         labels: Some(landscaper_design::LabelParams::default()),
         pillars: landscaper_design::PillarParams::default(),
         title: None,
+        trees: None,
         min_bed_wall_mm: 1.2,
     };
     let t1 = Instant::now();

@@ -169,12 +169,16 @@ impl Dag {
     pub fn dot(&self) -> String {
         let mut out =
             String::from("digraph landscaper {\n  rankdir=LR;\n  node [shape=box, fontname=\"sans-serif\"];\n");
+        let mut files = std::collections::BTreeSet::new();
         for n in self.graph.node_indices() {
             let node = &self.graph[n];
             out += &format!("  \"{}\" [label=\"{}\\nv{}\"];\n", node.name, node.name, node.version);
             for f in &node.files {
                 let file = f.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-                out += &format!("  \"{file}\" [shape=note];\n  \"{file}\" -> \"{}\";\n", node.name);
+                if files.insert(file.clone()) {
+                    out += &format!("  \"{file}\" [shape=note];\n");
+                }
+                out += &format!("  \"{file}\" -> \"{}\";\n", node.name);
             }
         }
         for e in self.graph.edge_indices() {

@@ -7,7 +7,9 @@
 //! | triangulate | `triangulation` (max error, max edge) | ingest |
 //! | mark | `priorities` (as class indices), `min_overlap_mm2` | ingest, triangulate |
 //! | segment | `printer.bed`, `printer.margin_mm`, `segmentation`, per class the minimum printed width plus the clearance | ingest, triangulate, mark |
-//! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent, clearance, minimum width; `segmentation.min_printable_volume_mm3`; printer height and bed; `labels`; `pillars` | ingest, triangulate, segment |
+//! | forests | region, crs, scale, the OSM part of the tree classes and of the classes above them in the priorities (no DEM, clearances or minimum widths) | OSM file contents |
+//! | vegetation | `vegetation` (the simulation's part: minimum crown, interaction, steps, seed, species) | forests |
+//! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent, clearance, minimum width; `segmentation.min_printable_volume_mm3`; printer height and bed; `labels`; `pillars`; `vegetation` (the cones' part and the tree classes) | ingest, triangulate, segment, vegetation |
 //! | pack | `printer` (bed, margin, height), `pack` (spacing, rotations, estimate, session cap, filament margin) | design |
 
 use landscaper_design::{DesignError, DesignParams, Designed, LayerStyle};
@@ -17,6 +19,7 @@ use landscaper_model::Config;
 use landscaper_pack::{PackError, PackParams, Packed};
 use landscaper_segment::{SegError, SegParams, SegmentOutput};
 use landscaper_triangulate::{TriError, TriParams, Triangulated};
+use landscaper_vegetation::{Trees, VegError, VegParams};
 use petgraph::graph::NodeIndex;
 
 use crate::dag::{Dag, Node, RunError};
@@ -33,6 +36,10 @@ pub struct Pipeline {
     pub mark: NodeIndex,
     /// The segment stage.
     pub segment: NodeIndex,
+    /// What the trees are grown in: the forests and what they keep clear of.
+    pub forests: NodeIndex,
+    /// The trees.
+    pub vegetation: NodeIndex,
     /// The design stage.
     pub design: NodeIndex,
     /// The pack stage.
@@ -124,6 +131,7 @@ pub fn design_params(cfg: &Config) -> DesignParams {
             stroke_mm: cfg.title.stroke_mm(),
             depth_mm: cfg.labels.depth_mm,
         }),
+        trees: tree_style(cfg),
         pillars: landscaper_design::PillarParams {
             enabled: cfg.pillars.enabled,
             min_height_mm: cfg.pillars.min_height_mm,
@@ -134,6 +142,20 @@ pub fn design_params(cfg: &Config) -> DesignParams {
             wall_mm: cfg.pillars.wall_mm,
         },
     }
+}
+
+/// How design prints the trees, if any class has them.
+fn tree_style(cfg: &Config) -> Option<landscaper_design::TreeStyle> {
+    let v = &cfg.vegetation;
+    let all: Vec<&str> = cfg.features.iter().map(|c| c.name.as_str()).collect();
+    let layers = v.tree_classes(&all);
+    (!layers.is_empty()).then_some(landscaper_design::TreeStyle {
+        layers,
+        height_ratio: v.cone_height_ratio,
+        height_mm: [v.min_height_mm, v.max_height_mm],
+        min_crown_mm: v.min_crown_mm,
+        tolerance_mm: v.tolerance_mm,
+    })
 }
 
 /// The design summary: the stage's own figures.
@@ -226,9 +248,11 @@ impl Pipeline {
         let triangulate = dag.add(triangulate_node(cfg), &[ingest]);
         let mark = dag.add(mark_node(cfg), &[ingest, triangulate]);
         let segment = dag.add(segment_node(cfg), &[ingest, triangulate, mark]);
-        let design = dag.add(design_node(cfg), &[ingest, triangulate, segment]);
+        let forests = dag.add(forests_node(cfg), &[]);
+        let vegetation = dag.add(vegetation_node(cfg), &[forests]);
+        let design = dag.add(design_node(cfg), &[ingest, triangulate, segment, vegetation]);
         let pack = dag.add(pack_node(cfg), &[design]);
-        Pipeline { dag, ingest, triangulate, mark, segment, design, pack }
+        Pipeline { dag, ingest, triangulate, mark, segment, forests, vegetation, design, pack }
     }
 }
 
@@ -291,7 +315,43 @@ fn segment_node(cfg: &Config) -> Node {
     )
 }
 
-/// Design: printable solids (ingest, triangulate, segment).
+/// Forests: the forest areas and what their trees keep clear of, read from
+/// the OSM files apart from ingest, so that neither the DEM nor the fit
+/// offset reaches the trees (no inputs).
+fn forests_node(cfg: &Config) -> Node {
+    let fp = landscaper_ingest::ForestParams::from_config(cfg);
+    let files = fp.files();
+    Node::new(
+        "forests",
+        landscaper_ingest::FORESTS_VERSION,
+        params(&fp),
+        move |_, progress| Ok(landscaper_ingest::forests(&fp, progress)?),
+        |f: &landscaper_model::vegetation::ForestInput| {
+            serde_json::json!({ "forests": f.forests.len(), "clear_lines": f.clear_lines.len(), "clear_areas": f.clear_areas.0.len() })
+        },
+    )
+    .with_files(files)
+}
+
+impl From<VegError> for RunError {
+    fn from(e: VegError) -> RunError {
+        RunError::Input(e.to_string())
+    }
+}
+
+/// Vegetation: the trees of every forest (forests).
+fn vegetation_node(cfg: &Config) -> Node {
+    let vp = VegParams::from_config(&cfg.vegetation);
+    Node::new(
+        "vegetation",
+        landscaper_vegetation::VERSION,
+        params(&vp),
+        move |i, progress| Ok(landscaper_vegetation::simulate(i.get(0), &vp, progress)?),
+        |t: &Trees| params(&t.summary),
+    )
+}
+
+/// Design: printable solids (ingest, triangulate, segment, vegetation).
 fn design_node(cfg: &Config) -> Node {
     let dp = design_params(cfg);
     Node::new(
@@ -300,10 +360,22 @@ fn design_node(cfg: &Config) -> Node {
         params(&dp),
         move |i, progress| {
             let (t, tri) = (&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1));
-            Ok(landscaper_design::design(t, tri, i.get::<SegmentOutput>(2), &dp, progress)?)
+            let crowns = crowns(i.get::<Trees>(3));
+            Ok(landscaper_design::design_with_trees(t, tri, i.get::<SegmentOutput>(2), &crowns, &dp, progress)?)
         },
         design_summary,
     )
+}
+
+/// The trees' crowns by class (layer) name.
+fn crowns(t: &Trees) -> std::collections::BTreeMap<String, Vec<landscaper_design::Crown>> {
+    let mut out: std::collections::BTreeMap<String, Vec<_>> = std::collections::BTreeMap::new();
+    for tree in &t.trees {
+        out.entry(t.classes[tree.class as usize].clone())
+            .or_default()
+            .push(landscaper_design::Crown { p: tree.p, r: tree.r });
+    }
+    out
 }
 
 /// Pack: print sessions (design).

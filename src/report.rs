@@ -263,10 +263,27 @@ fn brief(stage: &str, s: &serde_json::Value) -> String {
             n(&s["cell_mm"]),
             count(&s["pieces"])
         ),
+        "forests" => format!(
+            "{} forests, {} paths and {} areas to keep clear of",
+            s["forests"].as_u64().unwrap_or(0),
+            s["clear_lines"].as_u64().unwrap_or(0),
+            s["clear_areas"].as_u64().unwrap_or(0)
+        ),
+        "vegetation" => format!(
+            "{} trees of {} simulated in {} steps, crowns {:.2} mm on average",
+            s["trees"].as_u64().unwrap_or(0),
+            s["simulated"].as_u64().unwrap_or(0),
+            s["steps"].as_u64().unwrap_or(0),
+            n(&s["mean_crown_mm"])
+        ),
         "design" => {
             let per_layer = s["pieces_per_layer"].as_object();
             let pieces: u64 = per_layer.map_or(0, |m| m.values().filter_map(|v| v.as_u64()).sum());
-            format!("{pieces} solids, {} triangles", s["triangles"].as_u64().unwrap_or(0))
+            let trees = match s["trees"].as_u64().unwrap_or(0) {
+                0 => String::new(),
+                t => format!(", {t} trees"),
+            };
+            format!("{pieces} solids, {} triangles{trees}", s["triangles"].as_u64().unwrap_or(0))
         }
         "pack" => format!(
             "{} print sessions for {} pieces",

@@ -8,11 +8,21 @@ fn report(out: &std::path::Path) -> serde_json::Value {
 }
 
 /// The stages in the order they run.
-const STAGES: [&str; 6] = ["ingest", "triangulate", "mark", "segment", "design", "pack"];
+const STAGES: [&str; 8] = ["forests", "vegetation", "ingest", "triangulate", "mark", "segment", "design", "pack"];
 
-/// The cache states when the first `k` stages hit and the rest rerun.
-fn hits(k: usize) -> Vec<(String, String)> {
-    STAGES.iter().enumerate().map(|(i, s)| (s.to_string(), if i < k { "hit" } else { "miss" }.to_string())).collect()
+/// The cache states when the stages `rerun` miss and the others hit.
+fn reruns(rerun: &[&str]) -> Vec<(String, String)> {
+    STAGES.iter().map(|s| (s.to_string(), if rerun.contains(s) { "miss" } else { "hit" }.to_string())).collect()
+}
+
+/// The cache states when every stage runs.
+fn cold() -> Vec<(String, String)> {
+    reruns(&STAGES)
+}
+
+/// The report's record of stage `name`.
+fn stage<'a>(r: &'a serde_json::Value, name: &str) -> &'a serde_json::Value {
+    r["stages"].as_array().unwrap().iter().find(|s| s["name"] == name).unwrap_or_else(|| panic!("no stage {name}"))
 }
 
 fn cache_states(r: &serde_json::Value) -> Vec<(String, String)> {
@@ -54,8 +64,8 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = build(&cfg, &out, &cache, &["--debug-geojson"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let r = report(&out);
-    assert_eq!(cache_states(&r), hits(0));
-    let s = &r["stages"][0]["summary"];
+    assert_eq!(cache_states(&r), cold());
+    let s = &stage(&r, "ingest")["summary"];
     assert_eq!(s["crs"].as_str().unwrap(), "EPSG:32631 (WGS 84 / UTM zone 31N)");
     // 0.06° × 0.05° at 42.5° N is 4.92 × 5.56 km; in UTM 31N the box is turned by
     // the grid convergence (about 1°), so its extent is 5.02 × 5.63 km: 502 × 563 mm at 1:10000.
@@ -92,17 +102,21 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let before = ["model.3mf", "assembly.png", "pieces/B-C1R1.stl"].map(mtime);
     let o = build(&cfg, &out, &cache, &["--debug-geojson"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(cache_states(&report(&out)), hits(6));
+    assert_eq!(cache_states(&report(&out)), reruns(&[]));
     // Files that would get the same bytes are left alone.
     assert_eq!(["model.3mf", "assembly.png", "pieces/B-C1R1.stl"].map(mtime), before);
-    assert_eq!(report(&out)["stages"][0]["summary"], r["stages"][0]["summary"], "a hit reports the same summary");
+    assert_eq!(
+        stage(&report(&out), "ingest")["summary"],
+        stage(&r, "ingest")["summary"],
+        "a hit reports the same summary"
+    );
     // Deterministic: a warm build writes the same bytes as the cold one, and so does an uncached one.
     assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);
     assert_eq!(std::fs::read(out.join("debug/mark.geojson")).unwrap(), first_mark);
     let o = build(&cfg, &out, &cache, &["--debug-geojson", "--no-cache"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(std::fs::read(out.join("debug/ingest.geojson")).unwrap(), first);
-    assert_eq!(cache_states(&report(&out)), hits(0));
+    assert_eq!(cache_states(&report(&out)), cold());
 
     assert_eq!(std::fs::read(out.join("debug/mark.geojson")).unwrap(), first_mark);
 
@@ -145,9 +159,9 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     // `stages` shows the key and that it is cached; gc keeps it, clear removes it.
     let o = landscaper(&["stages", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&o.stdout).to_string();
-    assert!(text.contains(r["stages"][0]["key"].as_str().unwrap()) && text.contains("yes"), "{text}");
+    assert!(text.contains(stage(&r, "ingest")["key"].as_str().unwrap()) && text.contains("yes"), "{text}");
     // A damaged blob is not shown as cached (the build would recompute it).
-    let key = r["stages"][5]["key"].as_str().unwrap();
+    let key = stage(&r, "pack")["key"].as_str().unwrap();
     let blob = cache.join(format!("v1/pack/{key}.blob"));
     let mut bytes = std::fs::read(&blob).unwrap();
     let mid = bytes.len() / 2;
@@ -162,7 +176,7 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = landscaper(&["cache", "gc", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("removed 0 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
     let o = landscaper(&["cache", "clear", "--cache-dir", cache.to_str().unwrap()]);
-    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 6 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 8 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
 }
 
 /// A reprint of three codes of the build in `out` (cached in `cache`): new
@@ -304,29 +318,37 @@ fn changing_one_parameter_reruns_only_the_stages_below_it() {
         cache_states(&report(&out))
     };
     run("");
-    assert_eq!(run(""), hits(6));
-    // mark reads the priorities; nothing above it does.
+    assert_eq!(run(""), reruns(&[]));
+    // mark reads the priorities, and so do the forests (their trees keep
+    // clear of the classes above them); nothing else above mark does.
     let prio = r#""priorities": ["water", "forest"],"#;
-    assert_eq!(run(prio), hits(2));
+    assert_eq!(run(prio), reruns(&["forests", "vegetation", "mark", "segment", "design", "pack"]));
     // triangulate reads its error bound; mark is below it.
     let tri = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 },"#;
-    assert_eq!(run(tri), hits(1));
+    assert_eq!(run(tri), reruns(&["triangulate", "mark", "segment", "design", "pack"]));
     // segment reads the segmentation search; nothing above it does.
     let seg = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "segmentation": { "rotations": 4 },"#;
-    assert_eq!(run(seg), hits(3));
-    // Ingest reads the scale; everything is below it.
+    assert_eq!(run(seg), reruns(&["segment", "design", "pack"]));
+    // Ingest and the forests read the scale; everything is below them.
     let scale = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.3,"#;
-    assert_eq!(run(scale), hits(0));
+    assert_eq!(run(scale), cold());
     // The fit offset is read by ingest too (paths are widened to the printed
-    // minimum plus the clearance): everything reruns.
+    // minimum plus the clearance): everything reruns but the trees.
     let offset = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5,"#;
-    assert_eq!(run(offset), hits(0));
+    let trees_kept = ["ingest", "triangulate", "mark", "segment", "design", "pack"];
+    assert_eq!(run(offset), reruns(&trees_kept));
     // The engraved codes are read by design alone: design and pack rerun, everything above them hits.
     let labels = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "labels": { "depth_mm": 0.4 },"#;
-    assert_eq!(run(labels), hits(4));
+    assert_eq!(run(labels), reruns(&["design", "pack"]));
     // The packing spacing is read by pack alone.
     let spacing = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "labels": { "depth_mm": 0.4 }, "pack": { "spacing_mm": 4 },"#;
-    assert_eq!(run(spacing), hits(5));
+    assert_eq!(run(spacing), reruns(&["pack"]));
+    // The simulation's seed reruns the trees, design and pack; the cones'
+    // shape only design and pack.
+    let seed = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "labels": { "depth_mm": 0.4 }, "pack": { "spacing_mm": 4 }, "vegetation": { "seed": 3 },"#;
+    assert_eq!(run(seed), reruns(&["vegetation", "design", "pack"]));
+    let cones = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "labels": { "depth_mm": 0.4 }, "pack": { "spacing_mm": 4 }, "vegetation": { "seed": 3, "cone_height_ratio": 0.8 },"#;
+    assert_eq!(run(cones), reruns(&["design", "pack"]));
 }
 
 /// A build that cannot make every piece printable writes what it can, lists

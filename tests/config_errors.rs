@@ -193,3 +193,20 @@ fn a_tag_rule_with_a_space_in_its_key() {
     );
     fails_with(&text, "check", &["features[0]", "land use=forest", "has a space"]);
 }
+
+#[test]
+fn vegetation_out_of_range() {
+    for (section, expect) in [
+        (r#"{ "interaction": 0.5 }"#, ["vegetation.interaction", "between 1 and 3"]),
+        (r#"{ "classes": ["woods"] }"#, ["vegetation.classes[0]", "unknown class `woods`"]),
+        (r#"{ "default_species": "oak" }"#, ["vegetation.default_species", "`oak` is not in vegetation.species"]),
+        (r#"{ "min_height_mm": 5, "max_height_mm": 2 }"#, ["vegetation.min_height_mm", "must not exceed"]),
+        (
+            r#"{ "species": { "needleleaved": { "name": "pine", "crown_mean_m": 4, "max_radius_m": 1, "density_per_ha": 500, "shade_survival": 0.1, "senescence": 0.01 } } }"#,
+            ["vegetation.species.needleleaved.max_radius_m", "half the mean crown"],
+        ),
+    ] {
+        let text = OK.replace("\"inputs\"", &format!("\"vegetation\": {section}, \"inputs\""));
+        fails_with(&text, "check", &expect);
+    }
+}

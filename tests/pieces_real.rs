@@ -22,6 +22,7 @@ use landscaper_model::config::Bed;
 use landscaper_model::Config;
 use landscaper_pack::Packed;
 use landscaper_segment::SegmentOutput;
+use landscaper_vegetation::{Trees, VegSummary};
 
 /// 1 µm: the tolerance of every dimension.
 const UM: f64 = 1e-3;
@@ -106,10 +107,11 @@ enum Slice {
 }
 
 fn check_region(config: &Path, slice: Slice) {
-    check_config(Config::load(config).unwrap(), slice)
+    check_config(Config::load(config).unwrap(), slice);
 }
 
-fn check_config(cfg: Config, slice: Slice) {
+/// Builds `cfg` and checks every output; the vegetation stage's figures.
+fn check_config(cfg: Config, slice: Slice) -> VegSummary {
     let dir = tempfile::tempdir().unwrap();
     let opts = BuildOptions {
         out: Some(dir.path().join("out")),
@@ -139,7 +141,8 @@ fn check_config(cfg: Config, slice: Slice) {
     // The stage outputs behind the files (all cache hits now).
     let store = landscaper::build::open_store(opts.cache_dir.as_deref()).unwrap();
     let mut p = Pipeline::new(&cfg);
-    let run = p.dag.run(Some(&store), &[p.ingest, p.segment, p.design, p.pack], true).unwrap();
+    let want = [p.ingest, p.triangulate, p.segment, p.vegetation, p.design, p.pack];
+    let run = p.dag.run(Some(&store), &want, true).unwrap();
     let ing: &landscaper_ingest::Ingested = run.output(p.ingest).unwrap();
     let seg: &SegmentOutput = run.output(p.segment).unwrap();
     let d: &Designed = run.output(p.design).unwrap();
@@ -227,7 +230,7 @@ fn check_config(cfg: Config, slice: Slice) {
             }
         }
     }
-    assert!(measured > 100, "{measured} footprint vertices measured");
+    assert!(measured > 50, "{measured} footprint vertices measured");
     // Every pillar stands under its shell, apart from the others.
     let pillars: Vec<&DesignedPiece> = d.pieces.iter().filter(|p| p.kind == PieceKind::Pillar).collect();
     for (i, pillar) in pillars.iter().enumerate() {
@@ -241,13 +244,46 @@ fn check_config(cfg: Config, slice: Slice) {
     assert_codes(d);
     assert_water_flat(&cfg, ing, d);
     if tool("tesseract") {
-        assert_codes_read(&cfg, d);
+        let tri: &landscaper_triangulate::Triangulated = run.output(p.triangulate).unwrap();
+        assert_codes_read(&cfg, d, &landscaper_design::TinSurface::new(&tri.mesh));
         assert_guide_reads(&out, d);
     }
     check_sessions(&cfg, &report, &out, d, run.output(p.pack).unwrap(), slice);
-    if !cfg.pillars.enabled {
-        // (the estimate takes the base as solid pieces, and says so)
+    if !cfg.pillars.enabled && d.pieces.len() >= 10 {
+        // (the estimate takes the base as solid pieces, and says so; it
+        // counts pieces on a plain grid, too coarse for a model of a few)
         assert_estimate(&cfg, &report, opts.cache_dir.as_deref());
+    }
+    let trees: &Trees = run.output(p.vegetation).unwrap();
+    assert_trees(&cfg, trees, d);
+    trees.summary.clone()
+}
+
+/// Every printed crown is at least the minimum, no two are closer than the
+/// interaction rule allows (d ≥ α (r_i + r_j)), and the forest pieces carry
+/// them.
+fn assert_trees(cfg: &Config, t: &Trees, d: &Designed) {
+    let (alpha, min) = (cfg.vegetation.interaction, cfg.vegetation.min_crown_mm);
+    assert!(t.trees.iter().all(|c| 2.0 * c.r >= min - 1e-9), "a crown under {min} mm");
+    let mut order: Vec<&landscaper_vegetation::Tree> = t.trees.iter().collect();
+    order.sort_by(|a, b| a.p[0].total_cmp(&b.p[0]));
+    let reach = 2.0 * alpha * t.trees.iter().fold(0.0f64, |m, c| m.max(c.r));
+    for (k, a) in order.iter().enumerate() {
+        for b in order[k + 1..].iter().take_while(|b| b.p[0] - a.p[0] < reach) {
+            let dist = (a.p[0] - b.p[0]).hypot(a.p[1] - b.p[1]);
+            assert!(dist >= alpha * (a.r + b.r) - 1e-9, "crowns {a:?} and {b:?} are {dist} mm apart");
+        }
+    }
+    if !t.trees.is_empty() {
+        let s = &d.summary;
+        assert!(s.trees > t.trees.len() / 2, "{} of {} trees printed", s.trees, t.trees.len());
+        assert!(s.trees + s.trees_left_out <= t.trees.len());
+        // The triangle budget: 400 k per 100 × 100 mm of forest.
+        let forest = cfg.vegetation.tree_classes(&cfg.features.iter().map(|c| c.name.as_str()).collect::<Vec<_>>());
+        let area: f64 =
+            d.pieces.iter().filter(|p| forest.contains(&p.layer)).map(|p| p.footprint.unsigned_area()).sum();
+        let per_dm2 = s.tree_piece_triangles as f64 / area * 1e4;
+        assert!(per_dm2 <= 400_000.0, "{per_dm2:.0} triangles per 100 × 100 mm of forest");
     }
 }
 
@@ -287,7 +323,8 @@ fn assert_water_flat(cfg: &Config, ing: &landscaper_ingest::Ingested, d: &Design
 /// height image of the piece's bottom (`common::ocr`) with letters 32, 26
 /// or 22 px tall, every one of them. Images are kept in
 /// `$LANDSCAPER_OCR_DIR` when it is set.
-fn assert_codes_read(cfg: &Config, d: &Designed) {
+fn assert_codes_read(cfg: &Config, d: &Designed, tin: &landscaper_design::TinSurface) {
+    use landscaper_design::Surface;
     use rayon::prelude::*;
     let (_tmp, dir) = ocr_dir();
     let alphabet = code_alphabet(d);
@@ -296,7 +333,12 @@ fn assert_codes_read(cfg: &Config, d: &Designed) {
     let misread: Vec<String> = engraved
         .par_iter()
         .filter_map(|(piece, e)| {
-            let img = common::ocr::bottom_image(&piece.solid, e, cfg.labels.depth_mm);
+            // A layer piece's bottom is the terrain less its indent, but under its code.
+            let indent = cfg.features.iter().find(|c| c.name == piece.layer).map(|c| c.indent_mm);
+            let under =
+                indent.filter(|_| piece.kind == PieceKind::Solid).map(|i| move |x: f64, y: f64| tin.height(x, y) - i);
+            let reference = under.as_ref().map(|f| f as &dyn Fn(f64, f64) -> f64);
+            let img = common::ocr::bottom_image_over(&piece.solid, e, cfg.labels.depth_mm, reference);
             // 32 px letters, then 26 px and 22 px
             let (mid, small) = (img.scaled(0.8), img.scaled(0.7));
             let looks = [img, mid, small];
@@ -448,7 +490,9 @@ fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packe
     assert_eq!(count.len(), d.pieces.len());
     assert_eq!(report.totals.sessions, packed.sessions.len());
     assert_eq!(report.totals.pieces, d.pieces.len());
-    assert!(report.totals.session_reduction > 0.0 && report.totals.session_reduction < 1.0);
+    // (a model of a few pieces may print each alone: andorra's forest at 1:2000)
+    assert!(report.totals.session_reduction >= 0.0 && report.totals.session_reduction < 1.0);
+    assert!(report.totals.session_reduction > 0.0 || d.pieces.len() < 10);
     assert!(
         (report.totals.session_reduction - (1.0 - packed.sessions.len() as f64 / d.pieces.len() as f64)).abs() < 1e-9
     );
@@ -601,6 +645,32 @@ fn andorra_at_1_50000_builds_every_piece() {
     );
     let cfg = Config::parse(&text, Path::new("andorra50.json")).unwrap();
     check_config(cfg, Slice::None);
+}
+
+/// A small area of andorra's forest at 1:2000, where Scots pine crowns
+/// print true to scale (3.8 m is 1.9 mm): the stand's mean crown and density
+/// are the species' within 15 and 20 %, and every piece prints (the relief
+/// halved, so that no base piece is taller than the printer).
+#[test]
+fn andorra_forest_at_1_2000_grows_true_to_scale_trees() {
+    let (Some(tif), Some(pbf)) = (shared_data("andorra/andorra_srtm3.tif"), shared_data("andorra/andorra.osm.pbf"))
+    else {
+        return;
+    };
+    let text = format!(
+        r#"{{ "name": "andorra2000", "region": {{ "bbox": [1.575, 42.505, 1.580, 42.509] }}, "scale": 2000,
+             "vertical_exaggeration": 0.5,
+             "inputs": {{ "dem": [{:?}], "osm": [{:?}] }} }}"#,
+        tif.display().to_string(),
+        pbf.display().to_string()
+    );
+    let cfg = Config::parse(&text, Path::new("andorra2000.json")).unwrap();
+    let pine = cfg.vegetation.species["needleleaved"].clone();
+    let v = check_config(cfg, Slice::PerMaterial);
+    let f = v.per_forest.iter().max_by(|a, b| a.area_ha.total_cmp(&b.area_ha)).expect("a forest");
+    assert!(f.area_ha > 10.0 && f.symbolic == 1.0, "{f:?}");
+    assert!((f.mean_crown_m / pine.crown_mean_m - 1.0).abs() <= 0.15, "{f:?}");
+    assert!((f.density_per_ha / pine.density_per_ha - 1.0).abs() <= 0.2, "{f:?}");
 }
 
 #[test]

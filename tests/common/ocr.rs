@@ -39,6 +39,19 @@ impl Grey {
 /// where the bottom is flat (base pieces, plates), else of the piece's
 /// thickness (a layer piece's bottom and top follow the terrain together).
 pub fn bottom_image(solid: &Solid, e: &Engraving, depth_mm: f64) -> Grey {
+    bottom_image_over(solid, e, depth_mm, None)
+}
+
+/// [`bottom_image`] of a piece whose bottom, without the code, is the
+/// surface `reference` (a layer piece draped on the terrain: the terrain
+/// less its indent), where the letters are wherever the bottom lies above
+/// it; an even thickness cannot tell them where trees stand on the top.
+pub fn bottom_image_over(
+    solid: &Solid,
+    e: &Engraving,
+    depth_mm: f64,
+    reference: Option<&dyn Fn(f64, f64) -> f64>,
+) -> Grey {
     let s = PX_PER_LETTER / e.height_mm; // px per mm
     let n = e.lines.len() as f64;
     let widest = e.lines.iter().map(|l| landscaper_geom::text_width(l, e.height_mm, e.stroke_mm)).fold(0.0, f64::max);
@@ -53,6 +66,16 @@ pub fn bottom_image(solid: &Solid, e: &Engraving, depth_mm: f64) -> Grey {
     let into: Vec<f64> = if range <= depth_mm * 1.01 {
         let open = filter(&filter(&bottom, w, h, r, f64::min), w, h, r, f64::max);
         bottom.iter().zip(&open).map(|(a, b)| a - b).collect()
+    } else if let Some(reference) = reference {
+        let (sn, cs) = e.angle_deg.to_radians().sin_cos();
+        (0..w * h)
+            .map(|k| {
+                // The pixel's centre in the model (the inverse of `surfaces`' frame).
+                let (u, v) = (half_w - ((k % w) as f64 + 0.5) / s, half_h - ((k / w) as f64 + 0.5) / s);
+                let (x, y) = (e.centre[0] + u * cs - v * sn, e.centre[1] + u * sn + v * cs);
+                bottom[k] - reference(x, y)
+            })
+            .collect()
     } else {
         let thick: Vec<f64> = bottom
             .iter()

@@ -20,7 +20,10 @@
 //!   ([`TitlePlate`]);
 //! * [`stl`] and [`threemf`]: the output formats.
 //!
-//! Trees, roofs and stencils (design part 2) get rooms of their own beside
+//! * `trees.rs`: the vegetation stage's crowns as cones on the forest
+//!   layers' tops ([`TreeStyle`], [`Crown`]).
+//!
+//! Roofs and stencils (design part 2) get rooms of their own beside
 //! `base/` and `shell.rs`.
 
 #![forbid(unsafe_code)]
@@ -36,6 +39,7 @@ mod shell;
 mod stage;
 pub mod stl;
 pub mod threemf;
+mod trees;
 mod types;
 
 pub use codes::LabelParams;
@@ -44,7 +48,8 @@ pub use kernel::{
     Solid, Surface, TinSurface, SUPPORT_ANGLE_DEG,
 };
 pub use shell::PillarParams;
-pub use stage::{design, VERSION};
+pub use stage::{design, design_with_trees, VERSION};
+pub use trees::{Crown, TreeStyle};
 pub use types::{
     DesignParams, DesignSummary, Designed, DesignedPiece, Engraving, LayerStyle, Lying, PieceKind, Replaced,
     SkippedPiece, TitlePlate, PILLAR_LAYER,

@@ -47,6 +47,8 @@ pub(crate) struct Ctx<'a> {
     pub diag: f64,
     /// The deepest indent of any layer (mm).
     pub max_indent_mm: f64,
+    /// The crowns of each segment layer that carries trees.
+    pub crowns: &'a [Option<crate::trees::Crowns>],
 }
 
 /// The index of the largest polygon of `mp`.
@@ -88,6 +90,19 @@ struct Extruded {
     crumbs: usize,
     /// Whether the code was cut.
     cut_label: bool,
+    /// Trees printed, shrunk to fit, left out.
+    trees: [usize; 3],
+}
+
+/// A solid with no trees printed.
+fn treeless((s, cut): (Solid, bool)) -> (Solid, bool, [usize; 3]) {
+    (s, cut, [0; 3])
+}
+
+fn add_trees(acc: &mut [usize; 3], t: [usize; 3]) {
+    for (a, t) in acc.iter_mut().zip(t) {
+        *a += t;
+    }
 }
 
 /// Extrudes every island of `footprint`, the code (`letters`, depth) into
@@ -107,26 +122,25 @@ fn extrude_islands(
         left_out: Vec::new(),
         crumbs: 0,
         cut_label: false,
+        trees: [0; 3],
     };
     let plate = ctx.p.title.as_ref().filter(|t| t.layer == ctx.layer_names[piece.layer]);
     let one = |poly: &Polygon<f64>, want: Option<(&MultiPolygon<f64>, f64)>| {
         if let Some(t) = plate {
             let opts = ExtrudeOptions { min_thickness_mm: ctx.p.min_thickness_mm };
-            crate::plate::plate(poly, ctx.tin, style, t, &opts)
+            crate::plate::plate(poly, ctx.tin, style, t, &opts).map(treeless)
         } else if piece.layer == 0 {
-            extrude_stepped_labelled(poly, ctx.tin, ctx.beds, ctx.p.min_thickness_mm, want)
+            extrude_stepped_labelled(poly, ctx.tin, ctx.beds, ctx.p.min_thickness_mm, want).map(treeless)
         } else {
-            let top = Offset(ctx.tin, style.thickness_mm - style.indent_mm);
-            let bottom = Offset(ctx.tin, -style.indent_mm);
-            let opts = ExtrudeOptions { min_thickness_mm: ctx.p.min_thickness_mm };
-            extrude_with_pockets(poly, &top, &bottom, &opts, want)
+            layer_solid(ctx, piece, poly, want)
         }
     };
     let big = largest(footprint);
     for (k, poly) in footprint.0.iter().enumerate() {
         match one(poly, letters.filter(|_| Some(k) == big)) {
-            Ok((s, cut)) => {
+            Ok((s, cut, t)) => {
                 out.cut_label |= cut;
+                add_trees(&mut out.trees, t);
                 append(&mut out.solid, s);
                 out.islands.push(poly.clone());
             }
@@ -150,7 +164,8 @@ fn extrude_islands(
                             continue;
                         }
                         match one(&part, None) {
-                            Ok((s, _)) => {
+                            Ok((s, _, t)) => {
+                                add_trees(&mut out.trees, t);
                                 append(&mut out.solid, s);
                                 out.islands.push(part);
                                 out.shrunk_mm = out.shrunk_mm.max(d);
@@ -172,6 +187,39 @@ fn extrude_islands(
         }
     }
     Ok(out)
+}
+
+/// One island of a layer piece: draped on the terrain, with the trees of
+/// its layer on top if it has any; and the trees printed, shrunk and left
+/// out. A piece whose trees cannot be built prints flat (said, and counted).
+fn layer_solid(
+    ctx: &Ctx,
+    piece: &Piece,
+    poly: &Polygon<f64>,
+    want: Option<(&MultiPolygon<f64>, f64)>,
+) -> Result<(Solid, bool, [usize; 3]), DesignError> {
+    let style = ctx.styles[piece.layer];
+    let top = Offset(ctx.tin, style.thickness_mm - style.indent_mm);
+    let bottom = Offset(ctx.tin, -style.indent_mm);
+    let opts = ExtrudeOptions { min_thickness_mm: ctx.p.min_thickness_mm };
+    let placed =
+        ctx.crowns[piece.layer].as_ref().zip(ctx.p.trees.as_ref()).map(|(c, t)| crate::trees::cones_in(poly, c, t));
+    match placed {
+        Some(p) if !p.cones.is_empty() => {
+            let counts = [p.cones.len(), p.shrunk, p.left_out];
+            let canopy = crate::trees::Canopy::new(&top, p.cones);
+            match extrude_with_pockets(poly, &canopy, &bottom, &opts, want) {
+                Err(e) if !matches!(e, DesignError::BadFootprint(_)) => {
+                    tracing::warn!(piece = %piece.code, "its trees could not be built ({e}); it is printed flat");
+                    extrude_with_pockets(poly, &top, &bottom, &opts, want)
+                        .map(|(s, cut)| (s, cut, [0, 0, counts[0] + counts[2]]))
+                }
+                r => r.map(|(s, cut)| (s, cut, counts)),
+            }
+        }
+        p => extrude_with_pockets(poly, &top, &bottom, &opts, want)
+            .map(|(s, cut)| (s, cut, [0, 0, p.map_or(0, |p| p.left_out)])),
+    }
 }
 
 /// Builds one segment piece from its `footprint`: its solid (or a shell and
@@ -231,7 +279,7 @@ pub(crate) fn build(ctx: &Ctx, piece: &Piece, footprint: &MultiPolygon<f64>) -> 
         }
     }
     let not_engraved = label_note.map(|n| SkippedPiece { code: d.code.clone(), reason: n }).into_iter().collect();
-    Ok(Built { pieces: vec![(d, problem)], not_engraved, not_shelled, crumbs: ex.crumbs })
+    Ok(Built { pieces: vec![(d, problem)], not_engraved, not_shelled, crumbs: ex.crumbs, trees: ex.trees })
 }
 
 /// A layer piece whose footprint fell into several bodies where segment
@@ -252,6 +300,7 @@ fn build_apart(ctx: &Ctx, piece: &Piece, mut islands: Vec<Polygon<f64>>, crumbs:
         all.pieces.extend(b.pieces);
         all.not_engraved.extend(b.not_engraved);
         all.crumbs += b.crumbs;
+        add_trees(&mut all.trees, b.trees);
     }
     Ok(all)
 }
@@ -289,7 +338,13 @@ fn shell_of(ctx: &Ctx, d: &DesignedPiece, too_tall: bool) -> Result<Built, (bool
             reason: "no room for the code between the pillar sockets under the shell".into(),
         });
     }
-    Ok(Built { pieces: pieces.into_iter().map(|d| (d, None)).collect(), not_engraved, not_shelled: None, crumbs: 0 })
+    Ok(Built {
+        pieces: pieces.into_iter().map(|d| (d, None)).collect(),
+        not_engraved,
+        not_shelled: None,
+        crumbs: 0,
+        trees: [0; 3],
+    })
 }
 
 /// `s` (a pillar) turned about the y axis to lie on its +x face: (x, y, z)
@@ -322,6 +377,8 @@ pub(crate) struct Built {
     pub not_shelled: Option<String>,
     /// Small parts a pinch parted off, left out as crumbs.
     pub crumbs: usize,
+    /// Trees printed, shrunk to fit, left out.
+    pub trees: [usize; 3],
 }
 
 /// Welds what a print file cannot tell apart (it stores single precision),

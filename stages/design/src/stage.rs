@@ -1,6 +1,8 @@
 //! The design stage function: every piece of the segment stage becomes a
 //! closed solid placed where it sits in the assembled model.
 
+use std::collections::BTreeMap;
+
 use geo::{Area, BooleanOps};
 use geo_types::{MultiPolygon, Polygon};
 use landscaper_model::{ProgressSink, Terrain};
@@ -12,11 +14,12 @@ use crate::base::{Bed, Beds};
 use crate::kernel::tin::TinSurface;
 use crate::offset::{base_footprint, layer_footprint};
 use crate::piece::{build, Built, Ctx};
+use crate::trees::{Crown, Crowns};
 use crate::types::{DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, PieceKind, SkippedPiece};
 use crate::DesignError;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 18;
+pub const VERSION: u32 = 19;
 
 /// The style of every segment layer, checked.
 fn styles<'a>(seg: &SegmentOutput, p: &'a DesignParams) -> Result<Vec<&'a LayerStyle>, DesignError> {
@@ -95,12 +98,16 @@ fn foot(piece: &Piece, t: &Terrain, style: &LayerStyle, p: &DesignParams) -> Foo
 }
 
 /// The beds of the layers: each layer's area less the parts of it that
-/// were crumbs (`gone`, per layer), reaching half the layer's clearance
+/// were crumbs (what each piece's foot gave up), reaching half the layer's clearance
 /// beyond it.
-fn bed_areas(seg: &SegmentOutput, gone: &[Vec<Polygon<f64>>]) -> Vec<MultiPolygon<f64>> {
+fn bed_areas(seg: &SegmentOutput, pieces: &[Piece], feet: &[Foot]) -> Vec<MultiPolygon<f64>> {
+    let mut gone: Vec<Vec<Polygon<f64>>> = vec![Vec::new(); seg.layers.len()];
+    for (piece, f) in pieces.iter().zip(feet) {
+        gone[piece.layer].extend(f.gone.iter().cloned());
+    }
     seg.layers
         .par_iter()
-        .zip(gone)
+        .zip(&gone)
         .skip(1)
         .map(|(l, g)| if g.is_empty() { l.area.clone() } else { l.area.difference(&MultiPolygon(g.clone())) })
         .collect()
@@ -116,14 +123,23 @@ pub fn design(
     p: &DesignParams,
     progress: &dyn ProgressSink,
 ) -> Result<Designed, DesignError> {
+    design_with_trees(t, tri, seg, &BTreeMap::new(), p, progress)
+}
+
+/// [`design`] with trees: `crowns` by layer name, printed on the layers
+/// [`DesignParams::trees`] names.
+pub fn design_with_trees(
+    t: &Terrain,
+    tri: &Triangulated,
+    seg: &SegmentOutput,
+    crowns: &BTreeMap<String, Vec<Crown>>,
+    p: &DesignParams,
+    progress: &dyn ProgressSink,
+) -> Result<Designed, DesignError> {
     let styles = styles(seg, p)?;
     let pieces = &seg.segmented.pieces;
     let feet: Vec<Foot> = pieces.par_iter().map(|piece| foot(piece, t, styles[piece.layer], p)).collect();
-    let mut gone: Vec<Vec<Polygon<f64>>> = vec![Vec::new(); seg.layers.len()];
-    for (piece, f) in pieces.iter().zip(&feet) {
-        gone[piece.layer].extend(f.gone.iter().cloned());
-    }
-    let areas = bed_areas(seg, &gone);
+    let areas = bed_areas(seg, pieces, &feet);
     let beds: Vec<Bed> = seg
         .layers
         .iter()
@@ -140,6 +156,7 @@ pub fn design(
     let beds = Beds::new(&beds, p.min_bed_wall_mm);
     let tin = TinSurface::new(&tri.mesh);
     let layer_names: Vec<String> = seg.layers.iter().map(|l| l.name.clone()).collect();
+    let layer_crowns = layer_crowns(&layer_names, crowns, p);
     let ctx = Ctx {
         tin: &tin,
         beds: &beds,
@@ -148,6 +165,7 @@ pub fn design(
         layer_names: &layer_names,
         diag: p.bed[0].hypot(p.bed[1]),
         max_indent_mm: styles.iter().skip(1).map(|s| s.indent_mm).fold(0.0, f64::max),
+        crowns: &layer_crowns,
     };
     progress.phase("design", pieces.len() as u64);
     let built: Vec<Result<Built, DesignError>> = pieces
@@ -175,6 +193,7 @@ pub fn design(
             summary.skipped.push(SkippedPiece { code: piece.code.clone(), reason: crumb_reason(piece, &styles, p) });
             continue;
         }
+        count_trees(&mut summary, &b);
         summary.not_engraved.extend(b.not_engraved);
         if let Some(reason) = b.not_shelled {
             summary.not_shelled.push(SkippedPiece { code: piece.code.clone(), reason });
@@ -185,6 +204,15 @@ pub fn design(
         }
     }
     Ok(Designed { pieces: out, summary })
+}
+
+/// The crowns of each layer that carries trees, indexed.
+fn layer_crowns(names: &[String], crowns: &BTreeMap<String, Vec<Crown>>, p: &DesignParams) -> Vec<Option<Crowns>> {
+    let tree_layers = p.trees.as_ref().map_or(&[][..], |t| &t.layers[..]);
+    names
+        .iter()
+        .map(|n| crowns.get(n).filter(|c| !c.is_empty() && tree_layers.contains(n)).map(|c| Crowns::new(c.clone())))
+        .collect()
 }
 
 /// Why nothing of `piece` is printed.
@@ -199,6 +227,17 @@ fn crumb_reason(piece: &Piece, styles: &[&LayerStyle], p: &DesignParams) -> Stri
         s.min_width_mm,
         p.min_volume_mm3
     )
+}
+
+/// Adds a built piece's trees to the summary's figures.
+fn count_trees(summary: &mut DesignSummary, b: &Built) {
+    let [printed, shrunk, left_out] = b.trees;
+    summary.trees += printed;
+    summary.trees_shrunk += shrunk;
+    summary.trees_left_out += left_out;
+    if printed > 0 {
+        summary.tree_piece_triangles += b.pieces.iter().map(|(d, _)| d.solid.triangles.len()).sum::<usize>();
+    }
 }
 
 /// Adds a built piece to the summary's figures.

@@ -84,6 +84,9 @@ pub struct DesignParams {
     /// The title plate's layer and text, if the model has one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub title: Option<TitlePlate>,
+    /// How the trees of the forest layers print (none: no layer has trees).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trees: Option<crate::trees::TreeStyle>,
 }
 
 /// What the title plate says and how it is engraved.
@@ -241,6 +244,15 @@ pub struct DesignSummary {
     /// Base pieces that were to be shells (tall enough, or too tall for the
     /// printer) but stay solid, and why.
     pub not_shelled: Vec<SkippedPiece>,
+    /// Trees printed as cones.
+    pub trees: usize,
+    /// Of them, crowns shrunk to fit inside their piece (at a cut or the
+    /// fit offset).
+    pub trees_shrunk: usize,
+    /// Crowns inside a piece left out: no room for the minimum crown.
+    pub trees_left_out: usize,
+    /// Triangles of the pieces with trees.
+    pub tree_piece_triangles: usize,
 }
 
 /// The output of the design stage.

@@ -22,7 +22,7 @@ use crate::proj::Crs;
 pub(crate) type OsmRead = (Vec<OsmObject>, BTreeMap<String, u64>, BTreeMap<String, u64>);
 
 /// The include and exclude rules of one class.
-type Rules = (Vec<TagRule>, Vec<TagRule>);
+pub(crate) type Rules = (Vec<TagRule>, Vec<TagRule>);
 
 /// Reads every OSM file of the config with the classes' tag filter.
 pub(crate) fn read_osm(p: &IngestParams, progress: &dyn ProgressSink) -> Result<OsmRead, IngestError> {
@@ -76,7 +76,7 @@ pub(crate) fn ring_bbox(ring: &[[f64; 2]]) -> [f64; 4] {
     })
 }
 
-fn source(o: &OsmObject) -> SourceRef {
+pub(crate) fn source(o: &OsmObject) -> SourceRef {
     let kind = match o.id.kind {
         ObjKind::Node => "node",
         ObjKind::Way => "way",
@@ -273,7 +273,7 @@ pub const UNDERGROUND: &str = "underground or covered (tunnel, culvert, covered=
 /// first class that selects it (and to later `shared` ones); an object of
 /// the wrong geometry for a class, or underground where the class leaves
 /// those out, is counted in its summary as skipped.
-fn sort_into_classes<'o>(
+pub(crate) fn sort_into_classes<'o>(
     p: &IngestParams,
     objects: &'o [OsmObject],
     rules: &[Rules],
@@ -515,7 +515,7 @@ fn widen(mp: &MultiPolygon<f64>, min_mm: f64) -> Option<MultiPolygon<f64>> {
     (!grown.0.is_empty()).then_some(grown)
 }
 
-fn map_mp(mp: &MultiPolygon<f64>, f: &impl Fn(Coord<f64>) -> Coord<f64>) -> MultiPolygon<f64> {
+pub(crate) fn map_mp(mp: &MultiPolygon<f64>, f: &impl Fn(Coord<f64>) -> Coord<f64>) -> MultiPolygon<f64> {
     let ring = |ls: &LineString<f64>| LineString::new(ls.coords().map(|c| f(*c)).collect());
     MultiPolygon(
         mp.0.iter().map(|p| Polygon::new(ring(p.exterior()), p.interiors().iter().map(ring).collect())).collect(),

@@ -7,6 +7,7 @@
 //! * [`proj`] is the map projection: WGS84 geographic and UTM.
 //! * [`osm`] reads OSM PBF and XML and assembles ways and multipolygon
 //!   relations into polygons with holes.
+//! * [`forests`] reads what the vegetation stage needs, apart from the rest.
 //! * [`run`] is the stage: [`IngestParams`] in, [`Ingested`] out.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -15,6 +16,7 @@ mod bridges;
 mod classify;
 pub mod dem;
 mod error;
+mod forests;
 mod geojson;
 pub mod osm;
 mod output;
@@ -28,6 +30,7 @@ mod widths;
 
 pub use classify::{IN_RIVER_AREA, UNDERGROUND};
 pub use error::IngestError;
+pub use forests::{forests, ForestParams, FORESTS_VERSION};
 pub use geojson::{geojson, multipolygon as geojson_multipolygon};
 pub use output::{summary, ClassSummary, IngestSummary, Ingested};
 pub use params::{backends, ClassSelect, IngestParams};

@@ -51,13 +51,7 @@ fn read_rasters(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Raster,
 /// Runs ingest.
 pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, IngestError> {
     let (raster, dem) = read_dem(p, progress)?;
-    let crs = model_crs(p)?;
-    let region_map = match p.rect {
-        Some([x0, y0, x1, y1]) => geo::Rect::new(Coord { x: x0, y: y0 }, Coord { x: x1, y: y1 }).to_polygon(),
-        None => project_ring(&p.region, crs),
-    };
-    let rb = region_map.bounding_rect().expect("the region has points");
-    let scale = p.model_width_mm.map_or(p.scale, |w| (rb.max().x - rb.min().x) * 1000.0 / w);
+    let (crs, region_map, rb, scale) = region_and_scale(p)?;
     let grid = model_grid(raster, crs, &rb, p.dem_resolution_mm * scale / 1000.0, progress);
     let elevation_m = check_coverage(p, &grid, &region_map, &dem.names)?;
     // The datum is the lowest sample of the whole grid (margin included), so
@@ -123,6 +117,19 @@ pub fn run(p: &IngestParams, progress: &dyn ProgressSink) -> Result<Ingested, In
     let terrain =
         Terrain { frame, region, heights, classes: p.classes.iter().map(|c| c.name.clone()).collect(), features };
     Ok(Ingested { terrain, summary })
+}
+
+/// The model CRS, the region in it (map metres), its bounds and the scale
+/// denominator: what places the model frame, without the DEM.
+pub(crate) fn region_and_scale(p: &IngestParams) -> Result<(Crs, Polygon<f64>, geo::Rect<f64>, f64), IngestError> {
+    let crs = model_crs(p)?;
+    let region_map = match p.rect {
+        Some([x0, y0, x1, y1]) => geo::Rect::new(Coord { x: x0, y: y0 }, Coord { x: x1, y: y1 }).to_polygon(),
+        None => project_ring(&p.region, crs),
+    };
+    let rb = region_map.bounding_rect().expect("the region has points");
+    let scale = p.model_width_mm.map_or(p.scale, |w| (rb.max().x - rb.min().x) * 1000.0 / w);
+    Ok((crs, region_map, rb, scale))
 }
 
 /// Adds the title plate to `features` (and its figures to `classes`).
@@ -360,7 +367,7 @@ fn project_ring(ring: &[[f64; 2]], crs: Crs) -> Polygon<f64> {
     poly.orient(geo::orient::Direction::Default)
 }
 
-fn to_model_polygon(p: &Polygon<f64>, frame: &Frame) -> Polygon<f64> {
+pub(crate) fn to_model_polygon(p: &Polygon<f64>, frame: &Frame) -> Polygon<f64> {
     let map = |ls: &LineString<f64>| {
         LineString::new(
             ls.coords()

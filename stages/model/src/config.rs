@@ -110,6 +110,9 @@ pub struct Config {
     /// A title plate: the name, scale, north arrow and attribution.
     #[serde(default)]
     pub title: Title,
+    /// Trees in the forests (paper section 6.2).
+    #[serde(default)]
+    pub vegetation: crate::vegetation::Vegetation,
     /// Where and what to write.
     #[serde(default)]
     pub output: Output,
@@ -583,6 +586,8 @@ impl Config {
         self.check_settings()?;
         self.check_work()?;
         self.title.check()?;
+        let names: Vec<&str> = self.features.iter().map(|c| c.name.as_str()).collect();
+        self.vegetation.check(&names)?;
         if self.title.enabled && self.features.iter().any(|c| c.name == crate::title::TITLE_CLASS) {
             return Err(bad(
                 "features",

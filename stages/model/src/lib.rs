@@ -5,6 +5,7 @@
 //! * [`config`]: the model config and its defaults, validated.
 //! * [`FeatureClass`]: feature classes and their OSM tag rules.
 //! * [`Terrain`]: what ingest hands to the later stages.
+//! * [`vegetation`]: the `vegetation` section and the forests ingest hands on.
 //! * [`width`]: the parts of an area too narrow to print.
 //! * [`ProgressSink`]: how stages report progress.
 #![forbid(unsafe_code)]
@@ -20,6 +21,7 @@ mod progress;
 mod region;
 mod terrain;
 pub mod title;
+pub mod vegetation;
 pub mod width;
 
 pub use classes::{default_feature_classes, is_underground, FeatureClass, FeatureKind, TagRule};

@@ -42,6 +42,14 @@ pub trait Surface: Sync {
     fn breaklines(&self, min: [f64; 2], max: [f64; 2], out: &mut Vec<Seg>) {
         let _ = (min, max, out);
     }
+
+    /// Appends to `out` segments inside the footprint that must be edges of
+    /// the triangulation (they do not cross each other) because the surface
+    /// bends along them: for cones on a layer, their facets' edges. The
+    /// default is none.
+    fn constraints(&self, out: &mut Vec<Seg>) {
+        let _ = out;
+    }
 }
 
 /// A horizontal plane at the given height (mm).
@@ -131,13 +139,18 @@ pub(crate) fn caps(
     let bottom_linear = bottom_lines.is_empty();
     top_lines.extend(bottom_lines);
     let cut = crate::kernel::cut::cut(&rings, &top_lines);
-    let segments = crate::kernel::cut::split_crossings(cut.segments.clone(), outlines);
+    let mut inside = Vec::new();
+    top.constraints(&mut inside);
+    let bends = !cut.segments.is_empty() || !inside.is_empty();
+    let outlines =
+        if inside.is_empty() { outlines.to_vec() } else { crate::kernel::cut::split_crossings(inside, outlines) };
+    let segments = crate::kernel::cut::split_crossings(cut.segments.clone(), &outlines);
     let fine = compact(triangulate(&cut.rings, &segments)?);
     if fine.triangles.is_empty() {
         return Err(DesignError::Triangulation("the footprint triangulation is empty".into()));
     }
     let walls = boundary_edges(&fine.triangles);
-    Ok(Caps { fine, walls, coarse_bottom: bottom_linear && !cut.segments.is_empty() })
+    Ok(Caps { fine, walls, coarse_bottom: bottom_linear && bends })
 }
 
 /// The solid between `top` and `bottom` over `caps`: the fine top cap, a

@@ -61,6 +61,7 @@ pub fn params(offset: f64) -> DesignParams {
         labels: Some(landscaper_design::LabelParams::default()),
         pillars: landscaper_design::PillarParams::default(),
         title: None,
+        trees: None,
         min_bed_wall_mm: 1.2,
     }
 }

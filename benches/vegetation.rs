@@ -1,0 +1,89 @@
+//! The trees' cost on the real data: `cargo bench --bench vegetation`.
+//!
+//! For each example config (and a small area of each at 1:2000), times the
+//! forests node (reading the OSM file for the forests) and the vegetation
+//! node (the simulation), the median of a few runs, and the design stage
+//! with and without the trees: the difference is the forest part of design.
+//! Set `LANDSCAPER_BENCH_RUNS` to change the count (default 3).
+
+use std::path::Path;
+use std::time::Instant;
+
+use landscaper::pipeline::{design_params, Pipeline};
+use landscaper_design::Crown;
+use landscaper_model::{Config, NoProgress};
+use landscaper_vegetation::{simulate, VegParams};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median seconds of `runs` calls of `f`, and its last result.
+fn timed<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut times = Vec::new();
+    let mut last = None;
+    for _ in 0..runs {
+        let t = Instant::now();
+        last = Some(f());
+        times.push(t.elapsed().as_secs_f64());
+    }
+    (median(times), last.expect("one run"))
+}
+
+fn configs(root: &Path) -> Vec<(String, Config)> {
+    let mut out = Vec::new();
+    for (name, small) in [("andorra", [1.575, 42.505, 1.580, 42.509]), ("bayreuth", [11.578, 49.966, 11.583, 49.970])] {
+        let path = root.join("configs").join(format!("{name}.json"));
+        let Ok(cfg) = Config::load(&path) else {
+            eprintln!("skipped {name}: cannot load {}", path.display());
+            continue;
+        };
+        if cfg.inputs.dem.iter().chain(&cfg.inputs.osm).any(|p| !p.exists()) {
+            eprintln!("skipped {name}: its data is missing");
+            continue;
+        }
+        let mut at_2000 = cfg.clone();
+        at_2000.scale = 2000.0;
+        at_2000.region = landscaper_model::config::Region::Bbox(small);
+        out.push((format!("{name} 1:10000"), cfg));
+        out.push((format!("{name} 1:2000"), at_2000));
+    }
+    out
+}
+
+fn main() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let runs: usize = std::env::var("LANDSCAPER_BENCH_RUNS").ok().and_then(|s| s.parse().ok()).unwrap_or(3);
+    println!(
+        "{:<18} {:>7} {:>9} {:>10} {:>11} {:>12} {:>10}",
+        "config", "trees", "forests s", "simulate s", "design s", "no trees s", "forest s"
+    );
+    for (name, cfg) in configs(root) {
+        let fp = landscaper_ingest::ForestParams::from_config(&cfg);
+        let (t_forests, input) = timed(runs, || landscaper_ingest::forests(&fp, &NoProgress).expect("forests"));
+        let vp = VegParams::from_config(&cfg.vegetation);
+        let (t_sim, trees) = timed(runs, || simulate(&input, &vp, &NoProgress).expect("simulates"));
+        let mut p = Pipeline::new(&cfg);
+        let run = p.dag.run(None, &[p.ingest, p.triangulate, p.segment], true).expect("stages");
+        let (t, tri, seg) = (
+            &run.output::<landscaper_ingest::Ingested>(p.ingest).unwrap().terrain,
+            run.output(p.triangulate).unwrap(),
+            run.output(p.segment).unwrap(),
+        );
+        let mut crowns: std::collections::BTreeMap<String, Vec<Crown>> = Default::default();
+        for tree in &trees.trees {
+            crowns.entry(trees.classes[tree.class as usize].clone()).or_default().push(Crown { p: tree.p, r: tree.r });
+        }
+        let dp = design_params(&cfg);
+        let (t_design, d) = timed(runs, || {
+            landscaper_design::design_with_trees(t, tri, seg, &crowns, &dp, &NoProgress).expect("design")
+        });
+        let (t_plain, _) = timed(runs, || landscaper_design::design(t, tri, seg, &dp, &NoProgress).expect("design"));
+        println!(
+            "{name:<18} {:>7} {t_forests:>9.3} {t_sim:>10.3} {t_design:>11.2} {t_plain:>12.2} {:>10.2}",
+            d.summary.trees,
+            t_design - t_plain
+        );
+    }
+}
