@@ -9,8 +9,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use landscaper::pipeline::{design_params, Pipeline};
-use landscaper_design::Crown;
+use landscaper::pipeline::{crowns, design_params, Pipeline};
 use landscaper_model::{Config, NoProgress};
 use landscaper_vegetation::{simulate, VegParams};
 
@@ -71,10 +70,7 @@ fn main() {
             run.output(p.triangulate).unwrap(),
             run.output(p.segment).unwrap(),
         );
-        let mut crowns: std::collections::BTreeMap<String, Vec<Crown>> = Default::default();
-        for tree in &trees.trees {
-            crowns.entry(trees.classes[tree.class as usize].clone()).or_default().push(Crown { p: tree.p, r: tree.r });
-        }
+        let crowns = crowns(&trees);
         let dp = design_params(&cfg);
         let (t_design, d) = timed(runs, || {
             landscaper_design::design_with_trees(t, tri, seg, &crowns, &dp, &NoProgress).expect("design")

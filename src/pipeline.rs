@@ -367,8 +367,8 @@ fn design_node(cfg: &Config) -> Node {
     )
 }
 
-/// The trees' crowns by class (layer) name.
-fn crowns(t: &Trees) -> std::collections::BTreeMap<String, Vec<landscaper_design::Crown>> {
+/// The trees' crowns by class (layer) name, as design takes them.
+pub fn crowns(t: &Trees) -> std::collections::BTreeMap<String, Vec<landscaper_design::Crown>> {
     let mut out: std::collections::BTreeMap<String, Vec<_>> = std::collections::BTreeMap::new();
     for tree in &t.trees {
         out.entry(t.classes[tree.class as usize].clone())

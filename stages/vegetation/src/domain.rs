@@ -27,8 +27,8 @@ pub(crate) struct Domain {
     open: Vec<bool>,
     /// The forest's and the clear areas' boundaries.
     edges: Option<SegGrid>,
-    /// The clear lines' segments, and each one's half width.
-    lines: Option<(SegGrid, Vec<f64>)>,
+    /// The clear lines' segments, each one's half width, and the widest.
+    lines: Option<(SegGrid, Vec<f64>, f64)>,
     /// The open area (mm²).
     pub area_mm2: f64,
 }
@@ -87,7 +87,8 @@ impl Domain {
         }
         d.area_mm2 = d.open.iter().filter(|o| **o).count() as f64 * cell * cell;
         d.edges = (!segs.is_empty()).then(|| SegGrid::new(segs));
-        d.lines = (!line_segs.is_empty()).then(|| (SegGrid::new(line_segs), half));
+        let widest = half.iter().fold(0.0f64, |m, h| m.max(*h));
+        d.lines = (!line_segs.is_empty()).then(|| (SegGrid::new(line_segs), half, widest));
         d
     }
 
@@ -109,8 +110,7 @@ impl Domain {
                 r = r.min(d);
             }
         }
-        if let Some((g, half)) = &self.lines {
-            let max_half = half.iter().fold(0.0f64, |m, h| m.max(*h));
+        if let Some((g, half, max_half)) = &self.lines {
             g.query([[p[0] - r - max_half, p[1] - r - max_half], [p[0] + r + max_half, p[1] + r + max_half]], scratch);
             for &i in scratch.iter() {
                 let d = landscaper_geom::point_segment_distance(p, &g.segs[i as usize]) - half[i as usize];
