@@ -68,6 +68,7 @@ fn main() {
         pillars: landscaper_design::PillarParams::default(),
         title: None,
         trees: None,
+        roofs: None,
         min_bed_wall_mm: 1.2,
     };
     let t1 = Instant::now();

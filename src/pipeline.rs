@@ -9,7 +9,9 @@
 //! | segment | `printer.bed`, `printer.margin_mm`, `segmentation`, per class the minimum printed width plus the clearance | ingest, triangulate, mark |
 //! | forests | region, crs, scale, the OSM part of the tree classes and of the classes above them in the priorities (no DEM, clearances or minimum widths) | OSM file contents |
 //! | vegetation | `vegetation` (the simulation's part: minimum crown, interaction, steps, seed, species) | forests |
-//! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent, clearance, minimum width; `segmentation.min_printable_volume_mm3`; printer height and bed; `labels`; `pillars`; `vegetation` (the cones' part and the tree classes) | ingest, triangulate, segment, vegetation |
+//! | buildings | region, crs, scale, the OSM part of the building classes, and the landuse areas that set untagged heights (no DEM, clearances or minimum widths) | OSM file contents |
+//! | roofs | `buildings` (heights, types, roof shapes and pitches, variation, seed), vertical exaggeration, `pack.layer_height_mm` | buildings |
+//! | design | `fit_offset_mm`, per class: material, colour, layer thickness, indent, clearance, minimum width; `segmentation.min_printable_volume_mm3`; printer height and bed; `labels`; `pillars`; `vegetation` (the cones' part and the tree classes); the building classes and `buildings.min_wall_mm` | ingest, triangulate, segment, vegetation, roofs |
 //! | pack | `printer` (bed, margin, height), `pack` (spacing, rotations, estimate, session cap, filament margin) | design |
 
 use landscaper_design::{DesignError, DesignParams, Designed, LayerStyle};
@@ -17,6 +19,7 @@ use landscaper_ingest::{IngestError, IngestParams, Ingested};
 use landscaper_mark::{MarkError, MarkParams, Marked};
 use landscaper_model::Config;
 use landscaper_pack::{PackError, PackParams, Packed};
+use landscaper_roofs::{RoofParams, Roofs};
 use landscaper_segment::{SegError, SegParams, SegmentOutput};
 use landscaper_triangulate::{TriError, TriParams, Triangulated};
 use landscaper_vegetation::{Trees, VegError, VegParams};
@@ -40,6 +43,10 @@ pub struct Pipeline {
     pub forests: NodeIndex,
     /// The trees.
     pub vegetation: NodeIndex,
+    /// The buildings' footprints and the tags their heights come from.
+    pub buildings: NodeIndex,
+    /// The buildings' walls and roofs.
+    pub roofs: NodeIndex,
     /// The design stage.
     pub design: NodeIndex,
     /// The pack stage.
@@ -132,6 +139,7 @@ pub fn design_params(cfg: &Config) -> DesignParams {
             depth_mm: cfg.labels.depth_mm,
         }),
         trees: tree_style(cfg),
+        roofs: roof_style(cfg),
         pillars: landscaper_design::PillarParams {
             enabled: cfg.pillars.enabled,
             min_height_mm: cfg.pillars.min_height_mm,
@@ -156,6 +164,14 @@ fn tree_style(cfg: &Config) -> Option<landscaper_design::TreeStyle> {
         min_crown_mm: v.min_crown_mm,
         tolerance_mm: v.tolerance_mm,
     })
+}
+
+/// How design prints the buildings, if any class has them.
+fn roof_style(cfg: &Config) -> Option<landscaper_design::RoofStyle> {
+    let all: Vec<(&str, bool)> =
+        cfg.features.iter().map(|c| (c.name.as_str(), c.kind == landscaper_model::FeatureKind::Building)).collect();
+    let layers = cfg.buildings.building_classes(&all);
+    (!layers.is_empty()).then_some(landscaper_design::RoofStyle { layers, min_wall_mm: cfg.buildings.min_wall_mm })
 }
 
 /// The design summary: the stage's own figures.
@@ -250,9 +266,11 @@ impl Pipeline {
         let segment = dag.add(segment_node(cfg), &[ingest, triangulate, mark]);
         let forests = dag.add(forests_node(cfg), &[]);
         let vegetation = dag.add(vegetation_node(cfg), &[forests]);
-        let design = dag.add(design_node(cfg), &[ingest, triangulate, segment, vegetation]);
+        let buildings = dag.add(buildings_node(cfg), &[]);
+        let roofs = dag.add(roofs_node(cfg), &[buildings]);
+        let design = dag.add(design_node(cfg), &[ingest, triangulate, segment, vegetation, roofs]);
         let pack = dag.add(pack_node(cfg), &[design]);
-        Pipeline { dag, ingest, triangulate, mark, segment, forests, vegetation, design, pack }
+        Pipeline { dag, ingest, triangulate, mark, segment, forests, vegetation, buildings, roofs, design, pack }
     }
 }
 
@@ -351,7 +369,35 @@ fn vegetation_node(cfg: &Config) -> Node {
     )
 }
 
-/// Design: printable solids (ingest, triangulate, segment, vegetation).
+/// Buildings: every building's footprint and the tags its height and roof
+/// come from, read from the OSM files apart from ingest, so that neither
+/// the DEM nor the fit offset reruns the roofs (no inputs).
+fn buildings_node(cfg: &Config) -> Node {
+    let bp = landscaper_ingest::BuildingParams::from_config(cfg);
+    let files = bp.files();
+    Node::new(
+        "buildings",
+        landscaper_ingest::BUILDINGS_VERSION,
+        params(&bp),
+        move |_, progress| Ok(landscaper_ingest::buildings(&bp, progress)?),
+        |b: &landscaper_model::buildings::BuildingInput| serde_json::json!({ "footprints": b.footprints.len() }),
+    )
+    .with_files(files)
+}
+
+/// Roofs: every building's walls and roof (buildings).
+fn roofs_node(cfg: &Config) -> Node {
+    let rp = RoofParams::from_config(cfg);
+    Node::new(
+        "roofs",
+        landscaper_roofs::VERSION,
+        params(&rp),
+        move |i, progress| Ok(landscaper_roofs::roofs(i.get(0), &rp, progress)),
+        |r: &Roofs| params(&r.summary),
+    )
+}
+
+/// Design: printable solids (ingest, triangulate, segment, vegetation, roofs).
 fn design_node(cfg: &Config) -> Node {
     let dp = design_params(cfg);
     Node::new(
@@ -361,7 +407,8 @@ fn design_node(cfg: &Config) -> Node {
         move |i, progress| {
             let (t, tri) = (&i.get::<Ingested>(0).terrain, i.get::<Triangulated>(1));
             let crowns = crowns(i.get::<Trees>(3));
-            Ok(landscaper_design::design_with_trees(t, tri, i.get::<SegmentOutput>(2), &crowns, &dp, progress)?)
+            let extras = landscaper_design::Extras { crowns: &crowns, roofs: &i.get::<Roofs>(4).roofs };
+            Ok(landscaper_design::design_with(t, tri, i.get::<SegmentOutput>(2), &extras, &dp, progress)?)
         },
         design_summary,
     )

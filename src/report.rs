@@ -276,6 +276,14 @@ fn brief(stage: &str, s: &serde_json::Value) -> String {
             s["steps"].as_u64().unwrap_or(0),
             n(&s["mean_crown_mm"])
         ),
+        "buildings" => format!("{} building footprints", s["footprints"].as_u64().unwrap_or(0)),
+        "roofs" => {
+            let shapes = s["by_shape"].as_object().map_or(String::new(), |m| {
+                m.iter().map(|(k, v)| format!("{} {k}", v.as_u64().unwrap_or(0))).collect::<Vec<_>>().join(", ")
+            });
+            let fell = s["ridge_fallbacks"].as_u64().unwrap_or(0) + s["flat_fallbacks"].as_u64().unwrap_or(0);
+            format!("{} roofs ({shapes}), {fell} fallbacks", s["buildings"].as_u64().unwrap_or(0))
+        }
         "design" => {
             let per_layer = s["pieces_per_layer"].as_object();
             let pieces: u64 = per_layer.map_or(0, |m| m.values().filter_map(|v| v.as_u64()).sum());

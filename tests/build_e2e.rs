@@ -8,7 +8,8 @@ fn report(out: &std::path::Path) -> serde_json::Value {
 }
 
 /// The stages in the order they run.
-const STAGES: [&str; 8] = ["forests", "vegetation", "ingest", "triangulate", "mark", "segment", "design", "pack"];
+const STAGES: [&str; 10] =
+    ["buildings", "roofs", "forests", "vegetation", "ingest", "triangulate", "mark", "segment", "design", "pack"];
 
 /// The cache states when the stages `rerun` miss and the others hit.
 fn reruns(rerun: &[&str]) -> Vec<(String, String)> {
@@ -176,7 +177,7 @@ fn andorra_builds_and_the_second_build_hits_the_cache() {
     let o = landscaper(&["cache", "gc", cfg.to_str().unwrap(), "--cache-dir", cache.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("removed 0 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
     let o = landscaper(&["cache", "clear", "--cache-dir", cache.to_str().unwrap()]);
-    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 8 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("removed 10 blobs"), "{}", String::from_utf8_lossy(&o.stdout));
 }
 
 /// A reprint of three codes of the build in `out` (cached in `cache`): new
@@ -333,7 +334,7 @@ fn changing_one_parameter_reruns_only_the_stages_below_it() {
     let scale = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.3,"#;
     assert_eq!(run(scale), cold());
     // The fit offset is read by ingest too (paths are widened to the printed
-    // minimum plus the clearance): everything reruns but the trees.
+    // minimum plus the clearance): everything reruns but the trees and the roofs.
     let offset = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5,"#;
     let trees_kept = ["ingest", "triangulate", "mark", "segment", "design", "pack"];
     assert_eq!(run(offset), reruns(&trees_kept));
@@ -349,6 +350,11 @@ fn changing_one_parameter_reruns_only_the_stages_below_it() {
     assert_eq!(run(seed), reruns(&["vegetation", "design", "pack"]));
     let cones = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "labels": { "depth_mm": 0.4 }, "pack": { "spacing_mm": 4 }, "vegetation": { "seed": 3, "cone_height_ratio": 0.8 },"#;
     assert_eq!(run(cones), reruns(&["design", "pack"]));
+    // The roofs' seed reruns the roofs, design and pack; the lowest wall only design and pack.
+    let roofs = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "labels": { "depth_mm": 0.4 }, "pack": { "spacing_mm": 4 }, "vegetation": { "seed": 3, "cone_height_ratio": 0.8 }, "buildings": { "seed": 5 },"#;
+    assert_eq!(run(roofs), reruns(&["roofs", "design", "pack"]));
+    let walls = r#""priorities": ["water", "forest"], "triangulation": { "max_error_mm": 0.1 }, "scale": 12000, "fit_offset_mm": 0.5, "labels": { "depth_mm": 0.4 }, "pack": { "spacing_mm": 4 }, "vegetation": { "seed": 3, "cone_height_ratio": 0.8 }, "buildings": { "seed": 5, "min_wall_mm": 0.8 },"#;
+    assert_eq!(run(walls), reruns(&["design", "pack"]));
 }
 
 /// A build that cannot make every piece printable writes what it can, lists

@@ -195,6 +195,25 @@ fn a_tag_rule_with_a_space_in_its_key() {
 }
 
 #[test]
+fn buildings_out_of_range() {
+    for (section, expect) in [
+        (r#"{ "storey_m": 0.2 }"#, ["buildings.storey_m", "between 1 and 10"]),
+        (r#"{ "classes": ["houses"] }"#, ["buildings.classes[0]", "unknown class `houses`"]),
+        (r#"{ "roof_shapes": { "gabled": 0 } }"#, ["buildings.roof_shapes", "at least one above zero"]),
+        (r#"{ "roof_shapes": { "domed": 1 } }"#, ["buildings.roof_shapes", "domed"]),
+        (r#"{ "pitch_deg": { "gabled": 80 } }"#, ["buildings.pitch_deg.gabled", "between 1 and 75"]),
+        (r#"{ "types": { "house": { "walls_m": 0 } } }"#, ["buildings.types.house.walls_m", "between 0.5 and 500"]),
+        (
+            r#"{ "untagged": [{ "below_m2": 100, "walls_m": 3 }, { "below_m2": 50, "walls_m": 6 }] }"#,
+            ["buildings.untagged[1].below_m2", "must grow"],
+        ),
+    ] {
+        let text = OK.replace("\"inputs\"", &format!("\"buildings\": {section}, \"inputs\""));
+        fails_with(&text, "check", &expect);
+    }
+}
+
+#[test]
 fn vegetation_out_of_range() {
     for (section, expect) in [
         (r#"{ "interaction": 0.5 }"#, ["vegetation.interaction", "between 1 and 3"]),

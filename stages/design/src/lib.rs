@@ -23,8 +23,11 @@
 //! * `trees.rs`: the vegetation stage's crowns as cones on the forest
 //!   layers' tops ([`TreeStyle`], [`Crown`]).
 //!
-//! Roofs and stencils (design part 2) get rooms of their own beside
-//! `base/` and `shell.rs`.
+//! * `roofs.rs`: the roofs node's walls and roofs as the top of the
+//!   building layers' pieces ([`RoofStyle`]).
+//!
+//! Stencils (design part 2) get a room of their own beside `base/` and
+//! `shell.rs`.
 
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -35,6 +38,7 @@ mod kernel;
 pub mod offset;
 mod piece;
 mod plate;
+mod roofs;
 mod shell;
 mod stage;
 pub mod stl;
@@ -47,8 +51,9 @@ pub use kernel::{
     bad_edges, check, extrude, measure, sections, solid, ExtrudeOptions, Flat, Measures, MeshReport, Offset, Section,
     Solid, Surface, TinSurface, SUPPORT_ANGLE_DEG,
 };
+pub use roofs::RoofStyle;
 pub use shell::PillarParams;
-pub use stage::{design, design_with_trees, VERSION};
+pub use stage::{design, design_with, design_with_trees, Extras, VERSION};
 pub use trees::{Crown, TreeStyle};
 pub use types::{
     DesignParams, DesignSummary, Designed, DesignedPiece, Engraving, LayerStyle, Lying, PieceKind, Replaced,

@@ -12,7 +12,7 @@ use crate::base::Beds;
 use crate::codes::extrude_with_pockets;
 use crate::codes::{place, Label, LabelParams};
 use crate::kernel::measure::measure;
-use crate::kernel::solid::{ExtrudeOptions, Offset, Solid};
+use crate::kernel::solid::{ExtrudeOptions, Offset, Solid, Surface};
 use crate::kernel::tin::TinSurface;
 use crate::offset::shrink;
 use crate::shell::ShellJob;
@@ -49,6 +49,8 @@ pub(crate) struct Ctx<'a> {
     pub max_indent_mm: f64,
     /// The crowns of each segment layer that carries trees.
     pub crowns: &'a [Option<crate::trees::Crowns>],
+    /// The roofs of each segment layer of buildings.
+    pub roofs: &'a [Option<crate::roofs::Roofs>],
 }
 
 /// The index of the largest polygon of `mp`.
@@ -91,15 +93,15 @@ struct Extruded {
     /// Whether the code was cut.
     cut_label: bool,
     /// Trees printed, shrunk to fit, left out.
-    trees: [usize; 3],
+    trees: [usize; 4],
 }
 
 /// A solid with no trees printed.
-fn treeless((s, cut): (Solid, bool)) -> (Solid, bool, [usize; 3]) {
-    (s, cut, [0; 3])
+fn treeless((s, cut): (Solid, bool)) -> (Solid, bool, [usize; 4]) {
+    (s, cut, [0; 4])
 }
 
-fn add_trees(acc: &mut [usize; 3], t: [usize; 3]) {
+fn add_trees(acc: &mut [usize; 4], t: [usize; 4]) {
     for (a, t) in acc.iter_mut().zip(t) {
         *a += t;
     }
@@ -122,7 +124,7 @@ fn extrude_islands(
         left_out: Vec::new(),
         crumbs: 0,
         cut_label: false,
-        trees: [0; 3],
+        trees: [0; 4],
     };
     let plate = ctx.p.title.as_ref().filter(|t| t.layer == ctx.layer_names[piece.layer]);
     let one = |poly: &Polygon<f64>, want: Option<(&MultiPolygon<f64>, f64)>| {
@@ -197,28 +199,48 @@ fn layer_solid(
     piece: &Piece,
     poly: &Polygon<f64>,
     want: Option<(&MultiPolygon<f64>, f64)>,
-) -> Result<(Solid, bool, [usize; 3]), DesignError> {
+) -> Result<(Solid, bool, [usize; 4]), DesignError> {
     let style = ctx.styles[piece.layer];
     let top = Offset(ctx.tin, style.thickness_mm - style.indent_mm);
     let bottom = Offset(ctx.tin, -style.indent_mm);
     let opts = ExtrudeOptions { min_thickness_mm: ctx.p.min_thickness_mm };
+    if let Some(roofs) = ctx.roofs[piece.layer].as_ref().zip(ctx.p.roofs.as_ref()) {
+        return roof_solid(ctx, poly, roofs, (&top, &bottom), want);
+    }
     let placed =
         ctx.crowns[piece.layer].as_ref().zip(ctx.p.trees.as_ref()).map(|(c, t)| crate::trees::cones_in(poly, c, t));
     match placed {
         Some(p) if !p.cones.is_empty() => {
-            let counts = [p.cones.len(), p.shrunk, p.left_out];
+            let counts = [p.cones.len(), p.shrunk, p.left_out, 0];
             let canopy = crate::trees::Canopy::new(&top, p.cones);
             match extrude_with_pockets(poly, &canopy, &bottom, &opts, want) {
                 Err(e) if !matches!(e, DesignError::BadFootprint(_)) => {
                     tracing::warn!(piece = %piece.code, "its trees could not be built ({e}); it is printed flat");
                     extrude_with_pockets(poly, &top, &bottom, &opts, want)
-                        .map(|(s, cut)| (s, cut, [0, 0, counts[0] + counts[2]]))
+                        .map(|(s, cut)| (s, cut, [0, 0, counts[0] + counts[2], 0]))
                 }
                 r => r.map(|(s, cut)| (s, cut, counts)),
             }
         }
         p => extrude_with_pockets(poly, &top, &bottom, &opts, want)
-            .map(|(s, cut)| (s, cut, [0, 0, p.map_or(0, |p| p.left_out)])),
+            .map(|(s, cut)| (s, cut, [0, 0, p.map_or(0, |p| p.left_out), 0])),
+    }
+}
+
+/// One island of a building piece: its buildings' walls and roofs on top
+/// ([`crate::roofs`]), the layer's flat top where none is near; the last
+/// count is 1 if it stands at its buildings' heights.
+fn roof_solid(
+    ctx: &Ctx,
+    poly: &Polygon<f64>,
+    (roofs, style): (&crate::roofs::Roofs, &crate::roofs::RoofStyle),
+    (top, bottom): (&dyn Surface, &dyn Surface),
+    want: Option<(&MultiPolygon<f64>, f64)>,
+) -> Result<(Solid, bool, [usize; 4]), DesignError> {
+    let opts = ExtrudeOptions { min_thickness_mm: ctx.p.min_thickness_mm };
+    match crate::roofs::RoofTop::new(poly, roofs, ctx.tin, top, style.min_wall_mm) {
+        Some(roof) => extrude_with_pockets(poly, &roof, bottom, &opts, want).map(|(s, cut)| (s, cut, [0, 0, 0, 1])),
+        None => extrude_with_pockets(poly, top, bottom, &opts, want).map(|(s, cut)| (s, cut, [0; 4])),
     }
 }
 
@@ -343,7 +365,7 @@ fn shell_of(ctx: &Ctx, d: &DesignedPiece, too_tall: bool) -> Result<Built, (bool
         not_engraved,
         not_shelled: None,
         crumbs: 0,
-        trees: [0; 3],
+        trees: [0; 4],
     })
 }
 
@@ -378,7 +400,7 @@ pub(crate) struct Built {
     /// Small parts a pinch parted off, left out as crumbs.
     pub crumbs: usize,
     /// Trees printed, shrunk to fit, left out.
-    pub trees: [usize; 3],
+    pub trees: [usize; 4],
 }
 
 /// Welds what a print file cannot tell apart (it stores single precision),

@@ -14,12 +14,14 @@ use crate::base::{Bed, Beds};
 use crate::kernel::tin::TinSurface;
 use crate::offset::{base_footprint, layer_footprint};
 use crate::piece::{build, Built, Ctx};
+use crate::roofs::Roofs;
 use crate::trees::{Crown, Crowns};
 use crate::types::{DesignParams, DesignSummary, Designed, DesignedPiece, LayerStyle, PieceKind, SkippedPiece};
 use crate::DesignError;
+use landscaper_model::buildings::Roof;
 
 /// Format version of [`Designed`]; bump when the output changes.
-pub const VERSION: u32 = 19;
+pub const VERSION: u32 = 20;
 
 /// The style of every segment layer, checked.
 fn styles<'a>(seg: &SegmentOutput, p: &'a DesignParams) -> Result<Vec<&'a LayerStyle>, DesignError> {
@@ -136,6 +138,28 @@ pub fn design_with_trees(
     p: &DesignParams,
     progress: &dyn ProgressSink,
 ) -> Result<Designed, DesignError> {
+    design_with(t, tri, seg, &Extras { crowns, roofs: &[] }, p, progress)
+}
+
+/// What the nodes beside the six add to the design: trees and roofs.
+#[derive(Clone, Copy)]
+pub struct Extras<'a> {
+    /// The crowns by layer name, printed on the layers [`DesignParams::trees`] names.
+    pub crowns: &'a BTreeMap<String, Vec<Crown>>,
+    /// Every building's walls and roof, printed on the layers
+    /// [`DesignParams::roofs`] names.
+    pub roofs: &'a [Roof],
+}
+
+/// [`design`] with trees and roofs.
+pub fn design_with(
+    t: &Terrain,
+    tri: &Triangulated,
+    seg: &SegmentOutput,
+    extras: &Extras,
+    p: &DesignParams,
+    progress: &dyn ProgressSink,
+) -> Result<Designed, DesignError> {
     let styles = styles(seg, p)?;
     let pieces = &seg.segmented.pieces;
     let feet: Vec<Foot> = pieces.par_iter().map(|piece| foot(piece, t, styles[piece.layer], p)).collect();
@@ -156,7 +180,8 @@ pub fn design_with_trees(
     let beds = Beds::new(&beds, p.min_bed_wall_mm);
     let tin = TinSurface::new(&tri.mesh);
     let layer_names: Vec<String> = seg.layers.iter().map(|l| l.name.clone()).collect();
-    let layer_crowns = layer_crowns(&layer_names, crowns, p);
+    let layer_crowns = layer_crowns(&layer_names, extras.crowns, p);
+    let layer_roofs = layer_roofs(&layer_names, extras.roofs, p);
     let ctx = Ctx {
         tin: &tin,
         beds: &beds,
@@ -166,6 +191,7 @@ pub fn design_with_trees(
         diag: p.bed[0].hypot(p.bed[1]),
         max_indent_mm: styles.iter().skip(1).map(|s| s.indent_mm).fold(0.0, f64::max),
         crowns: &layer_crowns,
+        roofs: &layer_roofs,
     };
     progress.phase("design", pieces.len() as u64);
     let built: Vec<Result<Built, DesignError>> = pieces
@@ -215,6 +241,13 @@ fn layer_crowns(names: &[String], crowns: &BTreeMap<String, Vec<Crown>>, p: &Des
         .collect()
 }
 
+/// The roofs of each layer of buildings, indexed (every building on every
+/// such layer: a building belongs to the pieces it lies under).
+fn layer_roofs(names: &[String], roofs: &[Roof], p: &DesignParams) -> Vec<Option<Roofs>> {
+    let layers = p.roofs.as_ref().map_or(&[][..], |r| &r.layers[..]);
+    names.iter().map(|n| (layers.contains(n) && !roofs.is_empty()).then(|| Roofs::new(roofs.to_vec()))).collect()
+}
+
 /// Why nothing of `piece` is printed.
 fn crumb_reason(piece: &Piece, styles: &[&LayerStyle], p: &DesignParams) -> String {
     let s = styles[piece.layer];
@@ -231,7 +264,11 @@ fn crumb_reason(piece: &Piece, styles: &[&LayerStyle], p: &DesignParams) -> Stri
 
 /// Adds a built piece's trees to the summary's figures.
 fn count_trees(summary: &mut DesignSummary, b: &Built) {
-    let [printed, shrunk, left_out] = b.trees;
+    let [printed, shrunk, left_out, raised] = b.trees;
+    summary.buildings_raised += raised;
+    if raised > 0 {
+        summary.building_piece_triangles += b.pieces.iter().map(|(d, _)| d.solid.triangles.len()).sum::<usize>();
+    }
     summary.trees += printed;
     summary.trees_shrunk += shrunk;
     summary.trees_left_out += left_out;

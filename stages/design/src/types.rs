@@ -87,6 +87,10 @@ pub struct DesignParams {
     /// How the trees of the forest layers print (none: no layer has trees).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trees: Option<crate::trees::TreeStyle>,
+    /// How the buildings print at their heights with roofs (none: flat
+    /// layers of their thickness).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roofs: Option<crate::roofs::RoofStyle>,
 }
 
 /// What the title plate says and how it is engraved.
@@ -253,6 +257,10 @@ pub struct DesignSummary {
     pub trees_left_out: usize,
     /// Triangles of the pieces with trees.
     pub tree_piece_triangles: usize,
+    /// Building pieces' islands standing at their buildings' heights.
+    pub buildings_raised: usize,
+    /// Triangles of the building pieces.
+    pub building_piece_triangles: usize,
 }
 
 /// The output of the design stage.

@@ -1,5 +1,17 @@
 //! Distances in the plane.
 
+/// The distance from `p` to the nearest edge of `ring` (closed or not: its
+/// last point joins its first).
+///
+/// ```
+/// let sq = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
+/// assert_eq!(landscaper_geom::point_ring_distance([1.0, 0.5], &sq), 0.5);
+/// ```
+pub fn point_ring_distance(p: [f64; 2], ring: &[[f64; 2]]) -> f64 {
+    let n = ring.len();
+    (0..n).map(|i| point_segment_distance2(p, &[ring[i], ring[(i + 1) % n]])).fold(f64::INFINITY, f64::min).sqrt()
+}
+
 /// The Euclidean distance from `p` to the segment `s`.
 ///
 /// ```

@@ -30,7 +30,7 @@ mod predicates;
 mod rotation;
 mod segments;
 
-pub use distance::{point_segment_distance, point_segment_distance2, segment_distance2};
+pub use distance::{point_ring_distance, point_segment_distance, point_segment_distance2, segment_distance2};
 pub use font::{text_advance, text_outline, text_strokes, text_width};
 pub use hull::{convex_hull, edge_angles, enclosing_circle, min_area_rect_angle, rotated_size};
 pub use offset::{clearance_style, drop_slivers, fill_pinholes, grow, shrink, SLIVER_MM2};

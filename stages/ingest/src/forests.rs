@@ -38,17 +38,9 @@ impl ForestParams {
         let clear: Vec<&String> = priorities[..last_tree].iter().filter(|n| !trees.contains(n)).collect();
         let mut ingest = IngestParams::from_config(cfg);
         ingest.classes.retain(|c| trees.contains(&c.name) || clear.contains(&&c.name));
-        for c in &mut ingest.classes {
-            c.min_outline_mm = 0.0;
-            c.clearance_mm = 0.0;
-            c.min_width_factors.clear();
-        }
+        ingest.osm_only();
         let forest: Vec<usize> =
             ingest.classes.iter().enumerate().filter(|(_, c)| trees.contains(&c.name)).map(|(i, _)| i).collect();
-        ingest.dem.clear();
-        ingest.dem_files = 0;
-        (ingest.exaggeration, ingest.base_mm, ingest.dem_outlier_m) = (1.0, 0.0, 0.0);
-        (ingest.dem_crs, ingest.dem_resolution_mm, ingest.title_plate_mm, ingest.coast_band_m) = (None, 0.0, None, 0.0);
         if forest.is_empty() {
             ingest.classes.clear();
             ingest.osm.clear();

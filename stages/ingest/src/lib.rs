@@ -13,6 +13,7 @@
 #![warn(missing_docs)]
 
 mod bridges;
+mod buildings;
 mod classify;
 pub mod dem;
 mod error;
@@ -28,6 +29,7 @@ mod title;
 mod water;
 mod widths;
 
+pub use buildings::{buildings, BuildingParams, BUILDINGS_VERSION};
 pub use classify::{IN_RIVER_AREA, UNDERGROUND};
 pub use error::IngestError;
 pub use forests::{forests, ForestParams, FORESTS_VERSION};

@@ -109,6 +109,21 @@ pub fn backends() -> String {
 }
 
 impl IngestParams {
+    /// Only the OSM part: no DEM, clearances, minimum widths, exaggeration,
+    /// base, title plate or coast band (what the nodes that read OSM on
+    /// their own, forests and buildings, keep of ingest's parameters).
+    pub fn osm_only(&mut self) {
+        for c in &mut self.classes {
+            c.min_outline_mm = 0.0;
+            c.clearance_mm = 0.0;
+            c.min_width_factors.clear();
+        }
+        self.dem.clear();
+        self.dem_files = 0;
+        (self.exaggeration, self.base_mm, self.dem_outlier_m) = (1.0, 0.0, 0.0);
+        (self.dem_crs, self.dem_resolution_mm, self.title_plate_mm, self.coast_band_m) = (None, 0.0, None, 0.0);
+    }
+
     /// The parts of a config that ingest reads.
     pub fn from_config(cfg: &Config) -> IngestParams {
         let classes = cfg

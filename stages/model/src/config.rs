@@ -113,6 +113,9 @@ pub struct Config {
     /// Trees in the forests (paper section 6.2).
     #[serde(default)]
     pub vegetation: crate::vegetation::Vegetation,
+    /// Buildings at their heights, with roofs (paper section 6.3.2).
+    #[serde(default)]
+    pub buildings: crate::buildings::Buildings,
     /// Where and what to write.
     #[serde(default)]
     pub output: Output,
@@ -588,6 +591,7 @@ impl Config {
         self.title.check()?;
         let names: Vec<&str> = self.features.iter().map(|c| c.name.as_str()).collect();
         self.vegetation.check(&names)?;
+        self.buildings.check(&names)?;
         if self.title.enabled && self.features.iter().any(|c| c.name == crate::title::TITLE_CLASS) {
             return Err(bad(
                 "features",

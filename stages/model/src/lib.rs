@@ -5,12 +5,14 @@
 //! * [`config`]: the model config and its defaults, validated.
 //! * [`FeatureClass`]: feature classes and their OSM tag rules.
 //! * [`Terrain`]: what ingest hands to the later stages.
+//! * [`buildings`]: the `buildings` section, footprints and roofs.
 //! * [`vegetation`]: the `vegetation` section and the forests ingest hands on.
 //! * [`width`]: the parts of an area too narrow to print.
 //! * [`ProgressSink`]: how stages report progress.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod buildings;
 mod classes;
 pub mod config;
 mod fields;

@@ -62,6 +62,7 @@ pub fn params(offset: f64) -> DesignParams {
         pillars: landscaper_design::PillarParams::default(),
         title: None,
         trees: None,
+        roofs: None,
         min_bed_wall_mm: 1.2,
     }
 }

@@ -1,0 +1,144 @@
+//! What the roofs node reads (paper §6.3.2): every building's footprint with
+//! the tags its height and roof come from, and the landuse it stands in,
+//! read from the OSM files on their own so that neither the DEM nor the fit
+//! offset reaches the roofs.
+
+use geo::{BooleanOps, BoundingRect, Centroid, Intersects, Orient};
+use geo_types::{MultiPolygon, Polygon};
+use landscaper_model::buildings::{BuildingInput, Footprint};
+use landscaper_model::{Config, FeatureKind, Frame, ProgressSink, TagRule};
+use serde::Serialize;
+
+use crate::classify::{map_mp, read_osm, sort_into_classes, source, Rules};
+use crate::error::IngestError;
+use crate::osm::OsmGeometry;
+use crate::params::{ClassSelect, IngestParams};
+
+/// The version of what [`buildings`] hands on.
+pub const BUILDINGS_VERSION: u32 = 1;
+
+/// The tags a building's height and roof come from.
+const HEIGHT_TAGS: [&str; 10] = [
+    "building",
+    "height",
+    "building:levels",
+    "min_height",
+    "roof:shape",
+    "roof:height",
+    "roof:levels",
+    "roof:angle",
+    "roof:direction",
+    "roof:orientation",
+];
+
+/// The landuse kinds whose buildings are halls and shops.
+const LANDUSE_CLASS: &str = "landuse (buildings)";
+const LANDUSE_TAGS: &str = "landuse=industrial|commercial|retail";
+
+/// What [`buildings`] reads: the OSM part of ingest's parameters for the
+/// building classes, plus the landuse areas that matter to their heights.
+#[derive(Debug, Clone, Serialize)]
+pub struct BuildingParams {
+    /// Ingest's parameters for the classes below only, neutralised.
+    pub ingest: IngestParams,
+    /// Which of `ingest.classes` are buildings (the rest is the landuse).
+    pub buildings: Vec<usize>,
+}
+
+impl BuildingParams {
+    /// The buildings' parameters of a config.
+    pub fn from_config(cfg: &Config) -> BuildingParams {
+        let all: Vec<(&str, bool)> =
+            cfg.features.iter().map(|c| (c.name.as_str(), c.kind == FeatureKind::Building)).collect();
+        let names = cfg.buildings.building_classes(&all);
+        let mut ingest = IngestParams::from_config(cfg);
+        ingest.classes.retain(|c| names.contains(&c.name));
+        ingest.osm_only();
+        let buildings: Vec<usize> = (0..ingest.classes.len()).collect();
+        if let Some(first) = ingest.classes.first() {
+            let landuse = ClassSelect {
+                name: LANDUSE_CLASS.into(),
+                tags: vec![LANDUSE_TAGS.into()],
+                exclude: Vec::new(),
+                kind: FeatureKind::Area,
+                shared: true,
+                ..first.clone()
+            };
+            ingest.classes.push(landuse);
+        } else {
+            ingest.osm.clear();
+        }
+        BuildingParams { ingest, buildings }
+    }
+
+    /// The files whose contents it reads: the OSM files.
+    pub fn files(&self) -> Vec<std::path::PathBuf> {
+        self.ingest.osm.clone()
+    }
+}
+
+/// The region's building footprints in model mm.
+pub fn buildings(bp: &BuildingParams, progress: &dyn ProgressSink) -> Result<BuildingInput, IngestError> {
+    let p = &bp.ingest;
+    let (crs, region_map, rb, scale) = crate::stage::region_and_scale(p)?;
+    let frame = Frame {
+        epsg: crs.epsg(),
+        origin: [rb.min().x, rb.min().y],
+        scale,
+        exaggeration: 1.0,
+        datum_m: 0.0,
+        base_mm: 0.0,
+    };
+    let mut input = BuildingInput { mm_per_m: 1000.0 / scale, footprints: Vec::new() };
+    if bp.buildings.is_empty() {
+        return Ok(input);
+    }
+    let region = MultiPolygon(vec![crate::stage::to_model_polygon(&region_map, &frame)]);
+    let (objects, _, _) = read_osm(p, progress)?;
+    progress.phase("sorting buildings", objects.len() as u64);
+    let rules: Vec<Rules> =
+        p.classes.iter().map(|c| (TagRule::parse_all(&c.tags), TagRule::parse_all(&c.exclude))).collect();
+    let mut summaries = p.classes.iter().map(|c| (c.name.clone(), Default::default())).collect();
+    let members = sort_into_classes(p, &objects, &rules, &mut summaries, progress);
+    let to_model = |c: geo_types::Coord<f64>| {
+        let (x, y) = crs.from_lonlat(c.x, c.y);
+        let [x, y] = frame.to_model(x, y);
+        geo_types::Coord { x, y }
+    };
+    let mut landuse: Vec<(Polygon<f64>, String)> = Vec::new();
+    for (ci, objs) in members.iter().enumerate() {
+        for o in objs {
+            let OsmGeometry::Area(mp) = &o.geometry else { continue };
+            let area = map_mp(mp, &to_model);
+            if !bp.buildings.contains(&ci) {
+                let kind = o.tag("landuse").unwrap_or_default().to_string();
+                landuse.extend(area.0.into_iter().map(|p| (p, kind.clone())));
+                continue;
+            }
+            let tags: std::collections::BTreeMap<_, _> =
+                HEIGHT_TAGS.iter().filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string()))).collect();
+            for outline in area.intersection(&region).orient(geo::orient::Direction::Default).0 {
+                input.footprints.push(Footprint { source: source(o), outline, tags: tags.clone(), landuse: None });
+            }
+        }
+    }
+    input.footprints.sort_by(|a, b| (&a.source.kind, a.source.id).cmp(&(&b.source.kind, b.source.id)));
+    input.footprints.dedup_by(|a, b| a.source == b.source && a.outline == b.outline);
+    for f in &mut input.footprints {
+        f.landuse = landuse_at(&f.outline, &landuse);
+    }
+    Ok(input)
+}
+
+/// The landuse kind of the first area that holds the footprint's centroid.
+fn landuse_at(outline: &Polygon<f64>, landuse: &[(Polygon<f64>, String)]) -> Option<String> {
+    let c = outline.centroid()?;
+    landuse
+        .iter()
+        .find(|(p, _)| {
+            p.bounding_rect()
+                .is_some_and(|r| r.min().x <= c.x() && c.x() <= r.max().x && r.min().y <= c.y() && c.y() <= r.max().y)
+                && p.intersects(&c)
+        })
+        .map(|(_, k)| k.clone())
+}
