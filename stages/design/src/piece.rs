@@ -50,7 +50,7 @@ pub(crate) struct Ctx<'a> {
     /// The crowns of each segment layer that carries trees.
     pub crowns: &'a [Option<crate::trees::Crowns>],
     /// The roofs of each segment layer of buildings.
-    pub roofs: &'a [Option<crate::roofs::Roofs>],
+    pub roofs: &'a [Option<&'a crate::roofs::Roofs<'a>>],
 }
 
 /// The index of the largest polygon of `mp`.
@@ -204,7 +204,7 @@ fn layer_solid(
     let top = Offset(ctx.tin, style.thickness_mm - style.indent_mm);
     let bottom = Offset(ctx.tin, -style.indent_mm);
     let opts = ExtrudeOptions { min_thickness_mm: ctx.p.min_thickness_mm };
-    if let Some(roofs) = ctx.roofs[piece.layer].as_ref().zip(ctx.p.roofs.as_ref()) {
+    if let Some(roofs) = ctx.roofs[piece.layer] {
         return roof_solid(ctx, poly, roofs, (&top, &bottom), want);
     }
     let placed =
@@ -233,12 +233,12 @@ fn layer_solid(
 fn roof_solid(
     ctx: &Ctx,
     poly: &Polygon<f64>,
-    (roofs, style): (&crate::roofs::Roofs, &crate::roofs::RoofStyle),
+    roofs: &crate::roofs::Roofs,
     (top, bottom): (&dyn Surface, &dyn Surface),
     want: Option<(&MultiPolygon<f64>, f64)>,
 ) -> Result<(Solid, bool, [usize; 4]), DesignError> {
     let opts = ExtrudeOptions { min_thickness_mm: ctx.p.min_thickness_mm };
-    match crate::roofs::RoofTop::new(poly, roofs, ctx.tin, top, style.min_wall_mm) {
+    match crate::roofs::RoofTop::new(poly, roofs, top) {
         Some(roof) => extrude_with_pockets(poly, &roof, bottom, &opts, want).map(|(s, cut)| (s, cut, [0, 0, 0, 1])),
         None => extrude_with_pockets(poly, top, bottom, &opts, want).map(|(s, cut)| (s, cut, [0; 4])),
     }

@@ -29,16 +29,26 @@ pub struct RoofStyle {
     pub min_wall_mm: f64,
 }
 
-/// The roofs of one layer, indexed by their boxes.
-pub(crate) struct Roofs {
-    roofs: Vec<Roof>,
+/// Every building with its wall top, indexed by their boxes.
+pub(crate) struct Roofs<'a> {
+    roofs: &'a [Roof],
+    /// Each building's wall top (mm).
+    tops: Vec<f64>,
     boxes: Vec<[[f64; 2]; 2]>,
     grid: Option<BoxGrid>,
 }
 
-impl Roofs {
-    /// Indexes `roofs`.
-    pub fn new(roofs: Vec<Roof>) -> Roofs {
+impl<'a> Roofs<'a> {
+    /// Indexes `roofs`, their walls standing on `ground` (in parallel).
+    pub fn new(roofs: &'a [Roof], ground: &dyn Surface, min_wall_mm: f64) -> Roofs<'a> {
+        use rayon::prelude::*;
+        let tops = roofs
+            .par_iter()
+            .map(|r| {
+                let (mean, max) = ground_under(&r.outline, ground);
+                (mean + r.walls_mm).max(max + min_wall_mm)
+            })
+            .collect();
         let boxes: Vec<[[f64; 2]; 2]> = roofs
             .iter()
             .map(|r| {
@@ -53,7 +63,7 @@ impl Roofs {
             let size = [((hi[0] - lo[0]) / cell) as usize + 1, ((hi[1] - lo[1]) / cell) as usize + 1];
             BoxGrid::new(lo, cell, size, roofs.len(), |i| boxes[i])
         });
-        Roofs { roofs, boxes, grid }
+        Roofs { roofs, tops, boxes, grid }
     }
 
     /// The roofs whose boxes meet `[lo, hi]`, in index order.
@@ -63,23 +73,31 @@ impl Roofs {
         grid.cells([lo, hi], |c| out.extend(grid.items(c).iter().map(|&i| i as usize)));
         out.sort_unstable();
         out.dedup();
-        out.retain(|&i| {
-            let b = self.boxes[i];
-            b[0][0] <= hi[0] && lo[0] <= b[1][0] && b[0][1] <= hi[1] && lo[1] <= b[1][1]
-        });
+        out.retain(|&i| meets(&self.boxes[i], &[lo, hi], 0.0));
         out
     }
+}
+
+/// Whether boxes `a` and `b` come within `m` of each other.
+fn meets(a: &[[f64; 2]; 2], b: &[[f64; 2]; 2], m: f64) -> bool {
+    a[0][0] <= b[1][0] + m && b[0][0] <= a[1][0] + m && a[0][1] <= b[1][1] + m && b[0][1] <= a[1][1] + m
 }
 
 /// How far (mm) outside every footprint a piece's point still takes the
 /// nearest building's wall top.
 const NEAR_MM: f64 = 1.0;
 
-/// One building over a piece: its roof and its wall top (mm).
+/// How far inside its outline (mm) a building touching another one has a
+/// breakline, so that a step between their wall tops is this wide.
+const STEP_MM: f64 = 0.05;
+
+/// One building over a piece: its roof, its wall top (mm) and, if it
+/// touches another building, its outline moved [`STEP_MM`] inside.
 struct Placed<'a> {
     roof: &'a Roof,
     top: f64,
     bbox: [[f64; 2]; 2],
+    inset: Vec<Seg>,
 }
 
 /// The top of a building piece: the roofs over the island, the layer's flat
@@ -89,29 +107,53 @@ pub(crate) struct RoofTop<'a> {
     placed: Vec<Placed<'a>>,
 }
 
+fn ring_segs(ls: &geo_types::LineString<f64>) -> impl Iterator<Item = Seg> + '_ {
+    ls.lines().map(|l| [[l.start.x, l.start.y], [l.end.x, l.end.y]])
+}
+
 impl<'a> RoofTop<'a> {
-    /// The roofs over `poly`, their walls standing on `ground`; `None` if
-    /// no building is near it.
-    pub fn new(
-        poly: &Polygon<f64>,
-        roofs: &'a Roofs,
-        ground: &dyn Surface,
-        fallback: &'a dyn Surface,
-        min_wall_mm: f64,
-    ) -> Option<RoofTop<'a>> {
+    /// The roofs over `poly`; `None` if no building is near it.
+    pub fn new(poly: &Polygon<f64>, roofs: &'a Roofs, fallback: &'a dyn Surface) -> Option<RoofTop<'a>> {
         let (lo, hi) = landscaper_geom::bounds(poly.exterior().coords().map(|c| [c.x, c.y]));
         let grown = ([lo[0] - NEAR_MM, lo[1] - NEAR_MM], [hi[0] + NEAR_MM, hi[1] + NEAR_MM]);
-        let placed: Vec<Placed> = roofs
-            .near(grown.0, grown.1)
-            .into_iter()
-            .map(|i| {
+        let near = roofs.near(grown.0, grown.1);
+        let placed: Vec<Placed> = near
+            .iter()
+            .map(|&i| {
                 let roof = &roofs.roofs[i];
-                let (mean, max) = ground_under(&roof.outline, ground);
-                Placed { roof, top: (mean + roof.walls_mm).max(max + min_wall_mm), bbox: roofs.boxes[i] }
+                let touches = near.iter().any(|&j| j != i && meets(&roofs.boxes[i], &roofs.boxes[j], 0.01));
+                let inset = if touches {
+                    let inner = landscaper_geom::shrink(&geo_types::MultiPolygon(vec![roof.outline.clone()]), STEP_MM);
+                    inner
+                        .0
+                        .iter()
+                        .flat_map(|p| std::iter::once(p.exterior()).chain(p.interiors()))
+                        .flat_map(ring_segs)
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                Placed { roof, top: roofs.tops[i], bbox: roofs.boxes[i], inset }
             })
             .collect();
         (!placed.is_empty()).then_some(RoofTop { fallback, placed })
     }
+}
+
+/// The distance from `p` to the nearest ring of `outline`.
+fn outline_distance(outline: &Polygon<f64>, p: [f64; 2]) -> f64 {
+    std::iter::once(outline.exterior())
+        .chain(outline.interiors())
+        .map(|r| landscaper_geom::point_ring_distance(p, &r.coords().map(|c| [c.x, c.y]).collect::<Vec<_>>()))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Whether `p` lies in `outline` (holes excluded) or on its rings.
+fn in_outline(outline: &Polygon<f64>, p: [f64; 2]) -> bool {
+    let ring = |r: &geo_types::LineString<f64>| r.coords().map(|c| [c.x, c.y]).collect::<Vec<_>>();
+    let inside = landscaper_geom::point_in_ring(p, &ring(outline.exterior()))
+        && !outline.interiors().iter().any(|h| landscaper_geom::point_in_ring(p, &ring(h)));
+    inside || outline_distance(outline, p) < 1e-9
 }
 
 /// The mean and highest ground (mm) under `outline`: the surface sampled at
@@ -142,9 +184,7 @@ fn ground_under(outline: &Polygon<f64>, ground: &dyn Surface) -> (f64, f64) {
 /// The roof's height above its wall top at `p`, if `p` lies on it.
 fn on_roof(roof: &Roof, p: [f64; 2]) -> Option<f64> {
     if roof.triangles.is_empty() {
-        let ring: Vec<[f64; 2]> = roof.outline.exterior().coords().map(|c| [c.x, c.y]).collect();
-        return (landscaper_geom::point_in_ring(p, &ring) || landscaper_geom::point_ring_distance(p, &ring) < 1e-9)
-            .then_some(0.0);
+        return in_outline(&roof.outline, p).then_some(0.0);
     }
     let mut best: Option<f64> = None;
     for t in &roof.triangles {
@@ -182,29 +222,31 @@ impl Surface for RoofTop<'_> {
             .placed
             .iter()
             .filter(|r| inside(&r.bbox, NEAR_MM))
-            .map(|r| {
-                let ring: Vec<[f64; 2]> = r.roof.outline.exterior().coords().map(|c| [c.x, c.y]).collect();
-                (landscaper_geom::point_ring_distance(p, &ring), r.top)
-            })
+            .map(|r| (outline_distance(&r.roof.outline, p), r.top))
             .filter(|(d, _)| *d <= NEAR_MM)
             .min_by(|a, b| a.0.total_cmp(&b.0));
         nearest.map_or_else(|| self.fallback.height(x, y), |(_, top)| top)
     }
 
+    /// The roofs' triangle edges, outlines and insets, and the fallback's
+    /// breaklines (the terrain's), split where they cross each other so
+    /// that all of them can be edges of the piece's triangulation.
     fn breaklines(&self, min: [f64; 2], max: [f64; 2], out: &mut Vec<Seg>) {
         let mut segs: Vec<Seg> = Vec::new();
-        for r in &self.placed {
-            if r.bbox[1][0] < min[0] || r.bbox[0][0] > max[0] || r.bbox[1][1] < min[1] || r.bbox[0][1] > max[1] {
-                continue;
+        let mut insets: Vec<Seg> = Vec::new();
+        for r in self.placed.iter().filter(|r| meets(&r.bbox, &[min, max], 0.0)) {
+            if r.roof.triangles.is_empty() {
+                for ring in std::iter::once(r.roof.outline.exterior()).chain(r.roof.outline.interiors()) {
+                    segs.extend(ring_segs(ring));
+                }
             }
-            let ring = r.roof.outline.exterior();
-            segs.extend(ring.lines().map(|l| [[l.start.x, l.start.y], [l.end.x, l.end.y]]));
             for t in &r.roof.triangles {
                 for k in 0..3 {
                     let (a, b) = (t[k], t[(k + 1) % 3]);
                     segs.push([[a[0], a[1]], [b[0], b[1]]]);
                 }
             }
+            insets.extend_from_slice(&r.inset);
         }
         for s in &mut segs {
             if (s[1][0], s[1][1]) < (s[0][0], s[0][1]) {
@@ -219,7 +261,9 @@ impl Surface for RoofTop<'_> {
                 .fold(std::cmp::Ordering::Equal, |o, (x, y)| o.then(x.total_cmp(y)))
         });
         segs.dedup();
-        out.extend(segs);
-        self.fallback.breaklines(min, max, out);
+        let roof_lines = crate::kernel::cut::split_crossings(segs, &insets);
+        let mut terrain = Vec::new();
+        self.fallback.breaklines(min, max, &mut terrain);
+        out.extend(crate::kernel::cut::split_crossings(terrain, &roof_lines));
     }
 }

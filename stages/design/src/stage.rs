@@ -181,7 +181,8 @@ pub fn design_with(
     let tin = TinSurface::new(&tri.mesh);
     let layer_names: Vec<String> = seg.layers.iter().map(|l| l.name.clone()).collect();
     let layer_crowns = layer_crowns(&layer_names, extras.crowns, p);
-    let layer_roofs = layer_roofs(&layer_names, extras.roofs, p);
+    let roofs = p.roofs.as_ref().map(|r| Roofs::new(extras.roofs, &tin, r.min_wall_mm));
+    let layer_roofs = layer_roofs(&layer_names, roofs.as_ref(), p);
     let ctx = Ctx {
         tin: &tin,
         beds: &beds,
@@ -241,11 +242,11 @@ fn layer_crowns(names: &[String], crowns: &BTreeMap<String, Vec<Crown>>, p: &Des
         .collect()
 }
 
-/// The roofs of each layer of buildings, indexed (every building on every
-/// such layer: a building belongs to the pieces it lies under).
-fn layer_roofs(names: &[String], roofs: &[Roof], p: &DesignParams) -> Vec<Option<Roofs>> {
+/// The roofs of each layer of buildings: every building on every such
+/// layer (a building belongs to the pieces it lies under).
+fn layer_roofs<'a>(names: &[String], roofs: Option<&'a Roofs<'a>>, p: &DesignParams) -> Vec<Option<&'a Roofs<'a>>> {
     let layers = p.roofs.as_ref().map_or(&[][..], |r| &r.layers[..]);
-    names.iter().map(|n| (layers.contains(n) && !roofs.is_empty()).then(|| Roofs::new(roofs.to_vec()))).collect()
+    names.iter().map(|n| roofs.filter(|_| layers.contains(n))).collect()
 }
 
 /// Why nothing of `piece` is printed.

@@ -67,9 +67,66 @@ fn a_gable_house_prints_closed_with_its_ridge_inside_its_outline() {
             assert!((v[2] - want).abs() < 0.02, "{v:?}: the roof there is at {want}");
         }
     }
+    // The bottom is the bed floor exactly: every bottom triangle lies on the
+    // terrain less the indent (the terrain's edges are edges of the piece
+    // even where they cross the roof's).
+    let indent = roof_params().styles.iter().find(|s| s.name == "buildings").unwrap().indent_mm;
+    let on_floor = |p: &[f64; 3]| (p[2] - (tin.height(p[0], p[1]) - indent)).abs() < 1e-4;
+    let mut bottom = 0;
+    for t in &q.solid.triangles {
+        let v = t.map(|i| q.solid.vertices[i as usize]);
+        if v.iter().all(on_floor) {
+            bottom += 1;
+            let c = [0, 1, 2].map(|k| (v[0][k] + v[1][k] + v[2][k]) / 3.0);
+            assert!(on_floor(&c), "a bottom triangle at {c:?} leaves the floor: a terrain edge is missing");
+        }
+    }
+    assert!(bottom > 10, "{bottom} bottom triangles");
     // The gable ends: vertices on the end walls near the ridge stand at the ridge's height.
     let gable = q.solid.vertices.iter().filter(|v| v[0] < 45.3 && (v[1] - 25.0).abs() < 0.01).count();
     assert!(gable >= 2, "the ridge reaches the end wall");
+}
+
+/// Two touching houses of different wall heights in one piece: each roof
+/// at its own height up to 0.05 mm from the shared wall.
+#[test]
+fn touching_houses_keep_their_heights_up_to_the_shared_wall() {
+    let (t, tri, seg) = world();
+    let (mut west, mut east) = (gable_house(), gable_house());
+    let rect =
+        |x0: f64, x1: f64| Polygon::new(LineString::from(vec![(x0, 20.0), (x1, 20.0), (x1, 30.0), (x0, 30.0)]), vec![]);
+    (west.outline, east.outline) = (rect(45.0, 50.0), rect(50.0, 55.0));
+    (west.triangles, east.triangles) = (Vec::new(), Vec::new());
+    (west.shape, east.shape) = (RoofShape::Flat, RoofShape::Flat);
+    (west.walls_mm, east.walls_mm) = (2.0, 4.0);
+    east.source.id = 2;
+    let roofs = [west, east];
+    let extras = Extras { crowns: &BTreeMap::new(), roofs: &roofs };
+    let d = design_with(&t, &tri, &seg, &extras, &roof_params(), &NoProgress).unwrap();
+    let q = d.pieces.iter().find(|q| q.layer == "buildings").unwrap();
+    assert_printable(&q.solid);
+    let top_at = |x0: f64, x1: f64| {
+        q.solid.vertices.iter().filter(|v| v[0] > x0 && v[0] < x1).fold(f64::MIN, |m, v| m.max(v[2]))
+    };
+    let tin = TinSurface::new(&tri.mesh);
+    let mean = |x0: f64| {
+        let n = 16;
+        let s: f64 = (0..n * n)
+            .map(|k| {
+                tin.height(
+                    x0 + ((k % n) as f64 + 0.5) * 5.0 / n as f64,
+                    20.0 + ((k / n) as f64 + 0.5) * 10.0 / n as f64,
+                )
+            })
+            .sum();
+        s / (n * n) as f64
+    };
+    let low = q.solid.vertices.iter().filter(|v| v[0] < 49.9).fold(f64::MIN, |m, v| m.max(v[2]));
+    let high = top_at(50.0, 56.0);
+    assert!((low - mean(45.0) - 2.0).abs() < 0.05, "the west walls at {low}, the ground {}", mean(45.0));
+    assert!((high - mean(50.0) - 4.0).abs() < 0.05, "the east walls at {high}, the ground {}", mean(50.0));
+    let ramp = q.solid.vertices.iter().filter(|v| v[2] > low + 0.01 && v[0] < 50.0 - 1e-6).map(|v| 50.0 - v[0]);
+    assert!(ramp.fold(0.0f64, f64::max) <= 0.05 + 1e-6, "the step is at most 0.05 mm wide");
 }
 
 #[test]

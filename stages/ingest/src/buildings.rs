@@ -18,7 +18,7 @@ use crate::params::{ClassSelect, IngestParams};
 pub const BUILDINGS_VERSION: u32 = 1;
 
 /// The tags a building's height and roof come from.
-const HEIGHT_TAGS: [&str; 10] = [
+const HEIGHT_TAGS: [&str; 9] = [
     "building",
     "height",
     "building:levels",
@@ -28,7 +28,6 @@ const HEIGHT_TAGS: [&str; 10] = [
     "roof:levels",
     "roof:angle",
     "roof:direction",
-    "roof:orientation",
 ];
 
 /// The landuse kinds whose buildings are halls and shops.
@@ -124,21 +123,41 @@ pub fn buildings(bp: &BuildingParams, progress: &dyn ProgressSink) -> Result<Bui
     }
     input.footprints.sort_by(|a, b| (&a.source.kind, a.source.id).cmp(&(&b.source.kind, b.source.id)));
     input.footprints.dedup_by(|a, b| a.source == b.source && a.outline == b.outline);
+    let index = Landuse::new(landuse);
     for f in &mut input.footprints {
-        f.landuse = landuse_at(&f.outline, &landuse);
+        f.landuse = index.at(&f.outline);
     }
     Ok(input)
 }
 
-/// The landuse kind of the first area that holds the footprint's centroid.
-fn landuse_at(outline: &Polygon<f64>, landuse: &[(Polygon<f64>, String)]) -> Option<String> {
-    let c = outline.centroid()?;
-    landuse
-        .iter()
-        .find(|(p, _)| {
-            p.bounding_rect()
-                .is_some_and(|r| r.min().x <= c.x() && c.x() <= r.max().x && r.min().y <= c.y() && c.y() <= r.max().y)
-                && p.intersects(&c)
-        })
-        .map(|(_, k)| k.clone())
+/// The landuse areas, indexed by their boxes.
+struct Landuse {
+    areas: Vec<(Polygon<f64>, String)>,
+    grid: Option<landscaper_geom::BoxGrid>,
+}
+
+impl Landuse {
+    fn new(areas: Vec<(Polygon<f64>, String)>) -> Landuse {
+        let boxes: Vec<[[f64; 2]; 2]> = areas
+            .iter()
+            .map(|(p, _)| p.bounding_rect().map_or([[0.0; 2]; 2], |r| [[r.min().x, r.min().y], [r.max().x, r.max().y]]))
+            .collect();
+        let grid = (!areas.is_empty()).then(|| {
+            let (lo, hi) = landscaper_geom::bounds(boxes.iter().flat_map(|b| [b[0], b[1]]));
+            let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / 256.0).max(1e-3);
+            let size = [((hi[0] - lo[0]) / cell) as usize + 1, ((hi[1] - lo[1]) / cell) as usize + 1];
+            landscaper_geom::BoxGrid::new(lo, cell, size, areas.len(), |i| boxes[i])
+        });
+        Landuse { areas, grid }
+    }
+
+    /// The kind of the first area (in reading order) that holds the
+    /// footprint's centroid.
+    fn at(&self, outline: &Polygon<f64>) -> Option<String> {
+        let (c, grid) = (outline.centroid()?, self.grid.as_ref()?);
+        let mut hits: Vec<u32> = Vec::new();
+        grid.cells([[c.x(), c.y()], [c.x(), c.y()]], |cell| hits.extend_from_slice(grid.items(cell)));
+        hits.sort_unstable();
+        hits.into_iter().map(|i| &self.areas[i as usize]).find(|(p, _)| p.intersects(&c)).map(|(_, k)| k.clone())
+    }
 }

@@ -44,6 +44,18 @@ pub(crate) fn parse_m(v: &str) -> Option<f64> {
     (x.is_finite() && x > 0.0 && x < 1000.0).then_some(x * factor)
 }
 
+/// A `roof:direction`: compass degrees, or a point of the compass (`N`,
+/// `NNE`, …, `NW`).
+pub(crate) fn parse_direction(v: &str) -> Option<f64> {
+    const POINTS: [&str; 16] =
+        ["N", "NNE", "NE", "ENE", "E", "ESE", "SE", "SSE", "S", "SSW", "SW", "WSW", "W", "WNW", "NW", "NNW"];
+    let v = v.trim();
+    match POINTS.iter().position(|p| p.eq_ignore_ascii_case(v)) {
+        Some(i) => Some(i as f64 * 22.5),
+        None => v.parse::<f64>().ok().filter(|d| d.is_finite()),
+    }
+}
+
 fn parse_levels(v: &str) -> Option<f64> {
     let x: f64 = v.trim().replace(',', ".").parse().ok()?;
     (x.is_finite() && (0.0..200.0).contains(&x)).then_some(x)
@@ -116,13 +128,16 @@ pub(crate) fn coverage(footprints: &[Footprint], radius: f64) -> (Vec<f64>, Vec<
         return (vec![0.0; centres.len()], areas);
     }
     let (lo, hi) = landscaper_geom::bounds(centres.iter().copied());
-    let size = [((hi[0] - lo[0]) / radius) as usize + 1, ((hi[1] - lo[1]) / radius) as usize + 1];
-    let grid = landscaper_geom::BoxGrid::new(lo, radius, size, centres.len(), |i| [centres[i], centres[i]]);
+    let cell = radius.max((hi[0] - lo[0]).max(hi[1] - lo[1]) / 1024.0);
+    let size = [((hi[0] - lo[0]) / cell) as usize + 1, ((hi[1] - lo[1]) / cell) as usize + 1];
+    let grid = landscaper_geom::BoxGrid::new(lo, cell, size, centres.len(), |i| [centres[i], centres[i]]);
     let disc = std::f64::consts::PI * radius * radius;
     let cover = centres
         .iter()
-        .map(|&c| {
-            let mut sum = 0.0;
+        .enumerate()
+        .map(|(i, &c)| {
+            // The neighbours only: a lone large hall is not a town centre.
+            let mut sum = -areas[i];
             grid.cells([[c[0] - radius, c[1] - radius], [c[0] + radius, c[1] + radius]], |cell| {
                 for &j in grid.items(cell) {
                     let d = [centres[j as usize][0] - c[0], centres[j as usize][1] - c[1]];

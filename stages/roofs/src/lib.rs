@@ -52,6 +52,10 @@ impl RoofParams {
     }
 }
 
+/// Footprints with more vertices than this get the ridge field: the
+/// skeleton's split events grow with the square of the vertices.
+const MAX_SKELETON_VERTICES: usize = 2000;
+
 /// What went wrong making one roof, before its fallback.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 pub enum Fallback {
@@ -132,7 +136,7 @@ pub fn roofs(input: &BuildingInput, p: &RoofParams, progress: &dyn ProgressSink)
 /// The roof field of `shape` (z a horizontal distance) with the shape as
 /// built, the skeleton's error and the fallback taken, if any.
 fn field_of(f: &Footprint, shape: RoofShape) -> (Vec<Tri>, RoofShape, Option<String>, Option<Fallback>) {
-    let dir = f.tags.get("roof:direction").and_then(|d| d.trim().parse::<f64>().ok());
+    let dir = f.tags.get("roof:direction").and_then(|d| heights::parse_direction(d));
     let simple = match shape {
         RoofShape::Flat => return (Vec::new(), shape, None, None),
         RoofShape::Skillion => Some(field::skillion(&f.outline, dir)),
@@ -143,7 +147,13 @@ fn field_of(f: &Footprint, shape: RoofShape) -> (Vec<Tri>, RoofShape, Option<Str
         return (t, shape, None, None);
     }
     let shape = if shape == RoofShape::Gabled { shape } else { RoofShape::Hipped };
-    let from_skeleton = field::skeleton(&f.outline).and_then(|sk| {
+    let vertices = f.outline.exterior().0.len() + f.outline.interiors().iter().map(|h| h.0.len()).sum::<usize>();
+    let from_skeleton = if vertices > MAX_SKELETON_VERTICES {
+        Err(format!("too many vertices: {vertices} (the skeleton takes up to {MAX_SKELETON_VERTICES})"))
+    } else {
+        Ok(())
+    };
+    let from_skeleton = from_skeleton.and_then(|_| field::skeleton(&f.outline)).and_then(|sk| {
         let tris = match shape {
             RoofShape::Gabled => field::gabled(&sk).map_or_else(|| field::ridge(&f.outline), Ok)?,
             _ => field::hipped(&sk),
@@ -183,9 +193,12 @@ fn make(f: &Footprint, h: Heights, mm: f64, p: &RoofParams) -> Made {
         (None, None) => 6.0 * mm * e,
     };
     let too_low = !tris.is_empty() && rise < p.buildings.min_roof_layers * p.layer_height_mm;
+    let mut walls = walls;
     if too_low || t_max.is_nan() || t_max <= 0.0 {
         tris.clear();
         shape = RoofShape::Flat;
+        // A tagged height is the whole building's: a flat roof keeps it.
+        walls = h.total_m.map_or(walls, |t| t * mm * e);
     }
     let k = if t_max > 0.0 { rise / t_max } else { 0.0 };
     for q in tris.iter_mut().flatten() {

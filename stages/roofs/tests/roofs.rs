@@ -190,3 +190,19 @@ fn a_roof_that_would_print_under_two_layers_is_flat() {
     );
     assert_eq!(out.summary.flat_too_low, 1);
 }
+
+#[test]
+fn a_tagged_height_is_kept_when_the_roof_ends_flat_and_compass_directions_read() {
+    let tags = [("building", "yes"), ("height", "10"), ("roof:height", "3"), ("roof:shape", "flat")];
+    let out = run(vec![footprint(1, rect(0.0, 10.0, 8.0), &tags)], no_variation());
+    assert!((out.roofs[0].walls_mm - 10.0 * MM).abs() < 1e-9, "{}", out.roofs[0].walls_mm / MM);
+    let skillion = |dir: &str| {
+        let tags = [("building", "yes"), ("roof:shape", "skillion"), ("roof:direction", dir)];
+        run(vec![footprint(1, rect(0.0, 10.0, 8.0), &tags)], no_variation()).roofs.remove(0)
+    };
+    let (north, zero, south) = (skillion("N"), skillion("0"), skillion("s"));
+    assert_eq!(north.triangles, zero.triangles, "N is 0°");
+    // Facing north, the roof is low on the north wall (y = 8 m) and high on the south.
+    assert!(z_at(&north, [2.5, 0.0]).unwrap() > 0.5 && z_at(&north, [2.5, 4.0]).unwrap() < 1e-9);
+    assert!(z_at(&south, [2.5, 0.0]).unwrap() < 1e-9, "facing south, low on the south wall");
+}

@@ -54,8 +54,9 @@
 //! slopes at 1 from its edge). The tests run regular polygons, L, T, U,
 //! courtyards, combs, near-collinear and repeated vertices, random stars of up
 //! to 1000 vertices, grid-snapped and rectilinear shapes, convex polygons
-//! against the half-plane roof, and (where the file is present) 4267
-//! OpenStreetMap footprints, plain and perturbed.
+//! against the half-plane roof; the workspace's `tests/skeleton_real.rs`
+//! runs the 4267 OpenStreetMap footprints of its bayreuth data, plain and
+//! perturbed.
 //!
 //! Limits: the split events are queued for every reflex vertex and edge line
 //! (O(n²) in time and memory) and the input check compares edge pairs, so

@@ -1,56 +1,65 @@
-//! Real building footprints (OpenStreetMap, Bayreuth), if the file is there.
+//! Our straight skeleton on every building footprint of the bayreuth
+//! extract (4,267 real OpenStreetMap buildings, read by the buildings node
+//! at 1:1000, so model mm are metres), as mapped and perturbed: rotated,
+//! snapped to grids, with near-collinear vertices, as holes in a square.
+//! Fewer than 0.5 % may fail, and every skeleton returned validates.
 
+mod common;
+
+use std::path::Path;
+
+use landscaper_model::{Config, NoProgress};
 use landscaper_skeleton::{skeleton, Options};
-use serde::Deserialize;
 
-#[derive(Deserialize)]
+/// A footprint's rings.
 struct Footprint {
-    #[serde(default)]
-    id: String,
     outer: Vec<[f64; 2]>,
-    #[serde(default)]
     holes: Vec<Vec<[f64; 2]>>,
 }
 
-const PATH: &str = "/tmp/bayreuth_footprints.json";
-
 fn load() -> Option<Vec<Footprint>> {
-    let Ok(text) = std::fs::read_to_string(PATH) else {
-        println!("skipped: {PATH} is missing");
-        return None;
+    let osm = common::shared_data("bayreuth/north-bayreuth.osm.pbf")?;
+    let dem = common::shared_data("bayreuth/bayreuth_srtm3.tif")?;
+    let text = format!(
+        r#"{{ "region": {{ "bbox": [11.4807, 49.9721, 11.6053, 50.047] }}, "scale": 1000,
+             "inputs": {{ "dem": [{:?}], "osm": [{:?}] }} }}"#,
+        dem.display().to_string(),
+        osm.display().to_string()
+    );
+    let cfg = Config::parse(&text, Path::new("bayreuth_all.json")).expect("config");
+    let input =
+        landscaper_ingest::buildings(&landscaper_ingest::BuildingParams::from_config(&cfg), &NoProgress).ok()?;
+    let ring = |ls: &geo_types::LineString<f64>| {
+        let mut r: Vec<[f64; 2]> = ls.coords().map(|c| [c.x, c.y]).collect();
+        r.pop();
+        r
     };
-    Some(serde_json::from_str(&text).expect("the footprints parse"))
+    Some(
+        input
+            .footprints
+            .iter()
+            .map(|f| Footprint {
+                outer: ring(f.outline.exterior()),
+                holes: f.outline.interiors().iter().map(ring).collect(),
+            })
+            .collect(),
+    )
 }
 
 #[test]
 fn bayreuth_footprints_almost_all_succeed() {
     let Some(all) = load() else { return };
-    let mut kinds = std::collections::BTreeMap::<String, usize>::new();
-    let mut failed = 0;
-    for (k, fp) in all.iter().enumerate() {
+    assert!(all.len() >= 4267, "{} footprints", all.len());
+    let t = std::time::Instant::now();
+    let mut failed = Vec::new();
+    for fp in &all {
         match skeleton(&fp.outer, &fp.holes, &Options::default()) {
             Ok(s) => s.validate().expect("a returned skeleton validates"),
-            Err(e) => {
-                failed += 1;
-                let kind = format!("{e:?}").chars().take_while(|c| c.is_alphanumeric()).collect::<String>();
-                *kinds.entry(kind).or_default() += 1;
-                if failed <= 20 {
-                    println!("footprint {k} ({}) with {} vertices: {e}", fp.id, fp.outer.len());
-                }
-            }
+            Err(e) => failed.push(format!("{e}")),
         }
     }
-    println!("{failed} of {} footprints failed: {kinds:?}", all.len());
-    assert!((failed as f64) < 0.005 * all.len() as f64, "{failed} of {} failed", all.len());
-}
-
-#[test]
-fn bayreuth_footprints_timing() {
-    let Some(all) = load() else { return };
-    let t = std::time::Instant::now();
-    let ok = all.iter().filter(|fp| skeleton(&fp.outer, &fp.holes, &Options::default()).is_ok()).count();
-    println!("{} footprints ({ok} skeletons) in {:?}", all.len(), t.elapsed());
-    assert!(ok > 0);
+    eprintln!("{} of {} footprints failed in {:?}: {failed:?}", failed.len(), all.len(), t.elapsed());
+    assert!((failed.len() as f64) < 0.005 * all.len() as f64, "{} of {} failed", failed.len(), all.len());
 }
 
 /// A tiny deterministic PRNG (xorshift64*), uniform in [0, 1).
