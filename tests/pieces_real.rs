@@ -103,6 +103,10 @@ enum Slice {
     PerMaterial,
     /// The smallest session with a shell on pillars in it.
     Shells,
+    /// The smallest session of each of these materials (a region whose
+    /// other materials another test slices already: slicing is most of a
+    /// large region's test time).
+    Only(&'static [&'static str]),
     None,
 }
 
@@ -119,7 +123,10 @@ fn check_config(cfg: Config, slice: Slice) -> VegSummary {
         quiet: true,
         ..Default::default()
     };
+    let clock = std::time::Instant::now();
+    let lap = |what: &str| eprintln!("{}: {what} after {:.1} s", cfg.name(), clock.elapsed().as_secs_f64());
     let (report, out) = landscaper::build(&cfg, &opts).unwrap();
+    lap("built");
     let off = cfg.fit_offset_mm;
 
     // Every piece is written, and every file passes every checker.
@@ -136,7 +143,9 @@ fn check_config(cfg: Config, slice: Slice) -> VegSummary {
             .is_printable([diag, diag, max[2]])
             .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
     }
+    lap("our checker");
     external_checks(&files);
+    lap("admesh and PrusaSlicer --info");
 
     // The stage outputs behind the files (all cache hits now).
     let store = landscaper::build::open_store(opts.cache_dir.as_deref()).unwrap();
@@ -243,12 +252,16 @@ fn check_config(cfg: Config, slice: Slice) -> VegSummary {
     }
     assert_codes(d);
     assert_water_flat(&cfg, ing, d);
+    lap("footprints and clearances");
     if tool("tesseract") {
         let tri: &landscaper_triangulate::Triangulated = run.output(p.triangulate).unwrap();
         assert_codes_read(&cfg, d, &landscaper_design::TinSurface::new(&tri.mesh));
+        lap("engraved codes read");
         assert_guide_reads(&out, d);
+        lap("the guide's codes read");
     }
     check_sessions(&cfg, &report, &out, d, run.output(p.pack).unwrap(), slice);
+    lap("sessions sliced");
     if !cfg.pillars.enabled && d.pieces.len() >= 10 {
         // (the estimate takes the base as solid pieces, and says so; it
         // counts pieces on a plain grid, too coarse for a model of a few)
@@ -588,6 +601,7 @@ fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packe
             let key = match slice {
                 Slice::Shells if s.pieces.iter().any(|c| shells.contains(&c.as_str())) => "shells",
                 Slice::Shells => continue,
+                Slice::Only(materials) if !materials.contains(&s.material.as_str()) => continue,
                 _ => s.material.as_str(),
             };
             if picked.get(key).is_none_or(|o| size(&s) < size(o)) {
@@ -596,6 +610,7 @@ fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packe
         }
         assert!(!picked.is_empty(), "no session to slice");
         for s in picked.into_values() {
+            let started = std::time::Instant::now();
             let gcode = dir.path().join(format!("{}.gcode", s.index));
             let o = Command::new("prusa-slicer")
                 .args(["--export-gcode", "--dont-arrange", "--output"])
@@ -608,6 +623,7 @@ fn check_sessions(cfg: &Config, report: &Report, out: &Path, d: &Designed, packe
             let g = std::fs::read_to_string(&gcode).unwrap();
             assert!(g.contains("; estimated printing time"), "{}: no estimate in the G-code", s.file);
             std::fs::remove_file(&gcode).unwrap();
+            eprintln!("{}: sliced {} ({}) in {:.1} s", cfg.name(), s.file, s.material, started.elapsed().as_secs_f64());
         }
     }
     eprintln!(
@@ -688,7 +704,9 @@ fn bayreuth_pieces_print_and_fit() {
     if shared_data("bayreuth/north-bayreuth.osm.pbf").is_none() {
         return;
     }
-    check_region(&root().join("configs/bayreuth.json"), Slice::PerMaterial);
+    // andorra slices every material; bayreuth the dense town's own: its
+    // buildings with their roofs and its road network.
+    check_region(&root().join("configs/bayreuth.json"), Slice::Only(&["buildings", "roads"]));
 }
 
 /// The synthetic coastal region (`common::coast`): the sea, its island and
