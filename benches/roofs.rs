@@ -7,52 +7,17 @@
 //! part of design. Set `LANDSCAPER_BENCH_RUNS` to change the count
 //! (default 3).
 
+#[path = "common/mod.rs"]
+mod common;
+use common::{configs, timed};
+
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::time::Instant;
 
 use landscaper::pipeline::{design_params, Pipeline};
 use landscaper_design::Extras;
-use landscaper_model::{Config, NoProgress};
+use landscaper_model::NoProgress;
 use landscaper_roofs::{roofs, RoofParams};
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-/// Median seconds of `runs` calls of `f`, and its last result.
-fn timed<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
-    let mut times = Vec::new();
-    let mut last = None;
-    for _ in 0..runs {
-        let t = Instant::now();
-        last = Some(f());
-        times.push(t.elapsed().as_secs_f64());
-    }
-    (median(times), last.expect("one run"))
-}
-
-fn configs(root: &Path) -> Vec<(String, Config)> {
-    let mut out = Vec::new();
-    for (name, small) in [("andorra", [1.530, 42.505, 1.536, 42.509]), ("bayreuth", [11.590, 50.005, 11.596, 50.009])] {
-        let path = root.join("configs").join(format!("{name}.json"));
-        let Ok(cfg) = Config::load(&path) else {
-            eprintln!("skipped {name}: cannot load {}", path.display());
-            continue;
-        };
-        if cfg.inputs.dem.iter().chain(&cfg.inputs.osm).any(|p| !p.exists()) {
-            eprintln!("skipped {name}: its data is missing");
-            continue;
-        }
-        let mut at_2000 = cfg.clone();
-        at_2000.scale = 2000.0;
-        at_2000.region = landscaper_model::config::Region::Bbox(small);
-        out.push((format!("{name} 1:{}", cfg.scale), cfg));
-        out.push((format!("{name} 1:2000"), at_2000));
-    }
-    out
-}
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -69,7 +34,9 @@ fn main() {
         "roof tris",
         "piece tris"
     );
-    for (name, cfg) in configs(root) {
+    for (name, cfg) in
+        configs(root, &[("andorra", [1.530, 42.505, 1.536, 42.509]), ("bayreuth", [11.590, 50.005, 11.596, 50.009])])
+    {
         let bp = landscaper_ingest::BuildingParams::from_config(&cfg);
         let (t_read, input) = timed(runs, || landscaper_ingest::buildings(&bp, &NoProgress).expect("buildings"));
         let rp = RoofParams::from_config(&cfg);

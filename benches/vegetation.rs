@@ -6,50 +6,15 @@
 //! with and without the trees: the difference is the forest part of design.
 //! Set `LANDSCAPER_BENCH_RUNS` to change the count (default 3).
 
+#[path = "common/mod.rs"]
+mod common;
+use common::{configs, timed};
+
 use std::path::Path;
-use std::time::Instant;
 
 use landscaper::pipeline::{crowns, design_params, Pipeline};
-use landscaper_model::{Config, NoProgress};
+use landscaper_model::NoProgress;
 use landscaper_vegetation::{simulate, VegParams};
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-/// Median seconds of `runs` calls of `f`, and its last result.
-fn timed<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
-    let mut times = Vec::new();
-    let mut last = None;
-    for _ in 0..runs {
-        let t = Instant::now();
-        last = Some(f());
-        times.push(t.elapsed().as_secs_f64());
-    }
-    (median(times), last.expect("one run"))
-}
-
-fn configs(root: &Path) -> Vec<(String, Config)> {
-    let mut out = Vec::new();
-    for (name, small) in [("andorra", [1.575, 42.505, 1.580, 42.509]), ("bayreuth", [11.578, 49.966, 11.583, 49.970])] {
-        let path = root.join("configs").join(format!("{name}.json"));
-        let Ok(cfg) = Config::load(&path) else {
-            eprintln!("skipped {name}: cannot load {}", path.display());
-            continue;
-        };
-        if cfg.inputs.dem.iter().chain(&cfg.inputs.osm).any(|p| !p.exists()) {
-            eprintln!("skipped {name}: its data is missing");
-            continue;
-        }
-        let mut at_2000 = cfg.clone();
-        at_2000.scale = 2000.0;
-        at_2000.region = landscaper_model::config::Region::Bbox(small);
-        out.push((format!("{name} 1:10000"), cfg));
-        out.push((format!("{name} 1:2000"), at_2000));
-    }
-    out
-}
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -58,7 +23,9 @@ fn main() {
         "{:<18} {:>7} {:>9} {:>10} {:>11} {:>12} {:>10}",
         "config", "trees", "forests s", "simulate s", "design s", "no trees s", "forest s"
     );
-    for (name, cfg) in configs(root) {
+    for (name, cfg) in
+        configs(root, &[("andorra", [1.575, 42.505, 1.580, 42.509]), ("bayreuth", [11.578, 49.966, 11.583, 49.970])])
+    {
         let fp = landscaper_ingest::ForestParams::from_config(&cfg);
         let (t_forests, input) = timed(runs, || landscaper_ingest::forests(&fp, &NoProgress).expect("forests"));
         let vp = VegParams::from_config(&cfg.vegetation);

@@ -4,12 +4,13 @@
 //! offset reaches the roofs.
 
 use geo::{BooleanOps, BoundingRect, Centroid, Intersects, Orient};
-use geo_types::{MultiPolygon, Polygon};
+use geo_types::Polygon;
 use landscaper_model::buildings::{BuildingInput, Footprint};
-use landscaper_model::{Config, FeatureKind, Frame, ProgressSink, TagRule};
+use landscaper_model::{Config, FeatureKind, ProgressSink};
 use serde::Serialize;
 
-use crate::classify::{map_mp, read_osm, sort_into_classes, source, Rules};
+use crate::apart::OsmFrame;
+use crate::classify::{map_mp, read_osm, source};
 use crate::error::IngestError;
 use crate::osm::OsmGeometry;
 use crate::params::{ClassSelect, IngestParams};
@@ -79,31 +80,14 @@ impl BuildingParams {
 /// The region's building footprints in model mm.
 pub fn buildings(bp: &BuildingParams, progress: &dyn ProgressSink) -> Result<BuildingInput, IngestError> {
     let p = &bp.ingest;
-    let (crs, region_map, rb, scale) = crate::stage::region_and_scale(p)?;
-    let frame = Frame {
-        epsg: crs.epsg(),
-        origin: [rb.min().x, rb.min().y],
-        scale,
-        exaggeration: 1.0,
-        datum_m: 0.0,
-        base_mm: 0.0,
-    };
-    let mut input = BuildingInput { mm_per_m: 1000.0 / scale, footprints: Vec::new() };
+    let of = OsmFrame::new(p)?;
+    let mut input = BuildingInput { mm_per_m: of.mm_per_m(), footprints: Vec::new() };
     if bp.buildings.is_empty() {
         return Ok(input);
     }
-    let region = MultiPolygon(vec![crate::stage::to_model_polygon(&region_map, &frame)]);
-    let (objects, _, _) = read_osm(p, progress)?;
-    progress.phase("sorting buildings", objects.len() as u64);
-    let rules: Vec<Rules> =
-        p.classes.iter().map(|c| (TagRule::parse_all(&c.tags), TagRule::parse_all(&c.exclude))).collect();
-    let mut summaries = p.classes.iter().map(|c| (c.name.clone(), Default::default())).collect();
-    let members = sort_into_classes(p, &objects, &rules, &mut summaries, progress);
-    let to_model = |c: geo_types::Coord<f64>| {
-        let (x, y) = crs.from_lonlat(c.x, c.y);
-        let [x, y] = frame.to_model(x, y);
-        geo_types::Coord { x, y }
-    };
+    let objects = read_osm(p, progress)?.0;
+    let members = crate::apart::sorted(p, &objects, "sorting buildings", progress);
+    let to_model = |c| of.to_model(c);
     let mut landuse: Vec<(Polygon<f64>, String)> = Vec::new();
     for (ci, objs) in members.iter().enumerate() {
         for o in objs {
@@ -116,7 +100,7 @@ pub fn buildings(bp: &BuildingParams, progress: &dyn ProgressSink) -> Result<Bui
             }
             let tags: std::collections::BTreeMap<_, _> =
                 HEIGHT_TAGS.iter().filter_map(|k| o.tag(k).map(|v| (k.to_string(), v.to_string()))).collect();
-            for outline in area.intersection(&region).orient(geo::orient::Direction::Default).0 {
+            for outline in area.intersection(&of.region).orient(geo::orient::Direction::Default).0 {
                 input.footprints.push(Footprint { source: source(o), outline, tags: tags.clone(), landuse: None });
             }
         }

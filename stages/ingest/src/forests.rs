@@ -6,10 +6,11 @@
 use geo::{BooleanOps, Orient};
 use geo_types::{MultiPolygon, Polygon};
 use landscaper_model::vegetation::{ClearLine, Forest, ForestInput};
-use landscaper_model::{Config, FeatureKind, Frame, ProgressSink, TagRule};
+use landscaper_model::{Config, FeatureKind, ProgressSink, TagRule};
 use serde::Serialize;
 
-use crate::classify::{map_mp, read_osm, sort_into_classes, source, Rules};
+use crate::apart::OsmFrame;
+use crate::classify::{map_mp, read_osm, source};
 use crate::error::IngestError;
 use crate::osm::OsmGeometry;
 use crate::params::IngestParams;
@@ -57,17 +58,9 @@ impl ForestParams {
 /// The forests of the region and what their trees keep clear of, in model mm.
 pub fn forests(fp: &ForestParams, progress: &dyn ProgressSink) -> Result<ForestInput, IngestError> {
     let p = &fp.ingest;
-    let (crs, region_map, rb, scale) = crate::stage::region_and_scale(p)?;
-    let frame = Frame {
-        epsg: crs.epsg(),
-        origin: [rb.min().x, rb.min().y],
-        scale,
-        exaggeration: 1.0,
-        datum_m: 0.0,
-        base_mm: 0.0,
-    };
+    let of = OsmFrame::new(p)?;
     let mut input = ForestInput {
-        mm_per_m: 1000.0 / scale,
+        mm_per_m: of.mm_per_m(),
         forests: Vec::new(),
         clear_lines: Vec::new(),
         clear_areas: MultiPolygon(vec![]),
@@ -75,32 +68,24 @@ pub fn forests(fp: &ForestParams, progress: &dyn ProgressSink) -> Result<ForestI
     if fp.forest.is_empty() {
         return Ok(input);
     }
-    let region = MultiPolygon(vec![crate::stage::to_model_polygon(&region_map, &frame)]);
-    let (objects, _, _) = read_osm(p, progress)?;
-    progress.phase("sorting forests", objects.len() as u64);
-    let rules: Vec<Rules> =
-        p.classes.iter().map(|c| (TagRule::parse_all(&c.tags), TagRule::parse_all(&c.exclude))).collect();
-    let mut summaries = p.classes.iter().map(|c| (c.name.clone(), Default::default())).collect();
-    let members = sort_into_classes(p, &objects, &rules, &mut summaries, progress);
-    let to_model = |c: geo_types::Coord<f64>| {
-        let (x, y) = crs.from_lonlat(c.x, c.y);
-        let [x, y] = frame.to_model(x, y);
-        geo_types::Coord { x, y }
-    };
+    let objects = read_osm(p, progress)?.0;
+    let members = crate::apart::sorted(p, &objects, "sorting forests", progress);
+    let to_model = |c| of.to_model(c);
+    let region = &of.region;
     let mut clear_areas: Vec<Polygon<f64>> = Vec::new();
     for (ci, (c, objs)) in p.classes.iter().zip(&members).enumerate() {
-        let key = rules[ci].0.first().map(|r| r.key.clone()).unwrap_or_default();
+        let key = TagRule::parse_all(&c.tags).first().map(|r| r.key.clone()).unwrap_or_default();
         for o in objs {
             match (&o.geometry, c.kind) {
                 (OsmGeometry::Area(mp), _) if fp.forest.contains(&ci) => {
-                    let area = map_mp(mp, &to_model).intersection(&region).orient(geo::orient::Direction::Default);
+                    let area = map_mp(mp, &to_model).intersection(region).orient(geo::orient::Direction::Default);
                     if !area.0.is_empty() {
                         let leaf_type = o.tag("leaf_type").map(str::to_string);
                         input.forests.push(Forest { class: c.name.clone(), source: source(o), area, leaf_type });
                     }
                 }
                 (OsmGeometry::Line(ls), FeatureKind::Path) => {
-                    let half_width_mm = crate::widths::outline_mm(o, &key, c, &frame) / 2.0;
+                    let half_width_mm = crate::widths::outline_mm(o, &key, c, of.frame()) / 2.0;
                     let points = ls.coords().map(|c| to_model(*c)).map(|c| [c.x, c.y]).collect();
                     input.clear_lines.push(ClearLine { points, half_width_mm });
                 }
